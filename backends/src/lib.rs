@@ -1,0 +1,1 @@
+//! Table-driven post-processors from the IR to controller languages

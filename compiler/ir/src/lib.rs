@@ -1,0 +1,1 @@
+//! The three-address IR of the IRL toolchain: types, validator, text form

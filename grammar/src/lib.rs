@@ -1,0 +1,1 @@
+//! IRL (DIN 66312) lexer, grammar and syntax tree with spans

@@ -1,0 +1,1 @@
+//! Triangle meshes, CSG and mass properties; knows nothing of IRL

@@ -1,0 +1,1 @@
+//! Joint and Cartesian trajectories, velocity profiles and blending; knows nothing of IRL

@@ -1,0 +1,1 @@
+//! The IR virtual machine, robot hosts and the simulated world
