@@ -1,0 +1,1 @@
+//! The front-end driver (filled by the driver work).

@@ -1,0 +1,1 @@
+//! Semantic analysis (filled by the sema work).

@@ -1,0 +1,1 @@
+//! The system specification (filled by the driver work).
