@@ -1,11 +1,138 @@
-//! `irlc`: the IRL compiler's command line (filled by the front-end issue).
-use clap::Parser;
+//! `irlc`: the IRL compiler's command line.
+//!
+//! Exit status: 0 no errors (warnings allowed), 1 the input has errors, 2 usage errors,
+//! unreadable files and unknown codes for `explain`. Never a panic: every failure is
+//! reported and mapped to one of these codes.
 
-/// Compile and check IRL programs.
+use clap::{Parser, Subcommand, ValueEnum};
+use irl_compiler::driver::{CheckOptions, check_file};
+use irl_diagnostics::render;
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+mod pages {
+    include!(concat!(env!("OUT_DIR"), "/error_pages.rs"));
+}
+
+/// Compile and check IRL (DIN 66312) robot programs.
 #[derive(Parser, Debug)]
-#[command(name = "irlc", version, about)]
-struct Cli {}
+#[command(name = "irlc", version, about, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
 
-fn main() {
-    let _ = Cli::parse();
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Check a program with its data list and system specification; report every
+    /// diagnostic.
+    ///
+    /// Companion files are found by convention beside the program: `foo.irl` uses
+    /// `foo.irld` and `foo.spec.toml` when they exist.
+    Check {
+        /// The program file (`.irl`).
+        file: PathBuf,
+        /// The data list (default: `<stem>.irld` beside the program, if present).
+        #[arg(long, value_name = "FILE")]
+        datalist: Option<PathBuf>,
+        /// The system specification (default: `<stem>.spec.toml` beside the program, if
+        /// present; otherwise the built-in default robot).
+        #[arg(long, value_name = "FILE")]
+        spec: Option<PathBuf>,
+        /// `human`: rendered diagnostics on stderr; `json`: one JSON object per diagnostic
+        /// per line on stdout.
+        #[arg(long, value_enum, default_value_t = MessageFormat::Human)]
+        message_format: MessageFormat,
+    },
+    /// Print the documentation page of a diagnostic code, such as `E0001`.
+    Explain {
+        /// The code (`E0001`, `w0501`).
+        code: String,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum MessageFormat {
+    Human,
+    Json,
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // --help and --version are successes printed on stdout; everything else is a
+            // usage error (exit 2).
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    let code = match cli.command {
+        Command::Check {
+            file,
+            datalist,
+            spec,
+            message_format,
+        } => check(file, CheckOptions { datalist, spec }, message_format),
+        Command::Explain { code } => explain(&code),
+    };
+    ExitCode::from(code)
+}
+
+fn check(file: PathBuf, options: CheckOptions, format: MessageFormat) -> u8 {
+    let outcome = check_file(&file, &options);
+    let mut stderr = std::io::stderr().lock();
+    for e in &outcome.io_errors {
+        let _ = writeln!(stderr, "error: {e}");
+    }
+    match format {
+        MessageFormat::Human => {
+            let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+            let text = render::human(&outcome.sources, &outcome.diagnostics, color);
+            let _ = stderr.write_all(text.as_bytes());
+            if outcome.io_errors.is_empty() {
+                let _ = writeln!(
+                    stderr,
+                    "{}: {}",
+                    file.display(),
+                    render::summary(&outcome.diagnostics)
+                );
+            }
+        }
+        MessageFormat::Json => {
+            let mut stdout = std::io::stdout().lock();
+            let _ = stdout.write_all(render::json_lines(&outcome.sources, &outcome.diagnostics).as_bytes());
+            let _ = stdout.flush();
+        }
+    }
+    // exit_code() is 0, 1 or 2.
+    u8::try_from(outcome.exit_code()).unwrap_or(2)
+}
+
+fn explain(code: &str) -> u8 {
+    let wanted = code.trim().to_ascii_uppercase();
+    match pages::ERROR_PAGES.iter().find(|(c, _)| *c == wanted) {
+        Some((_, text)) => {
+            let mut stdout = std::io::stdout().lock();
+            let _ = stdout.write_all(text.as_bytes());
+            if !text.ends_with('\n') {
+                let _ = stdout.write_all(b"\n");
+            }
+            0
+        }
+        None => {
+            let well_formed = irl_diagnostics::Code::is_well_formed(&wanted);
+            if well_formed {
+                eprintln!("error: no documentation page for `{wanted}`: it is not a code irlc knows");
+            } else {
+                eprintln!("error: `{code}` is not a diagnostic code: codes look like `E0001` or `W0501`");
+            }
+            2
+        }
+    }
 }

@@ -1,1 +1,0 @@
-//! The front-end driver (filled by the driver work).

@@ -1,0 +1,118 @@
+//! The error index of semantic analysis: every code has a page docs/errors/CODE.md, and
+//! every page in the sema range (E0100–E0499, W0100–W0499) has an example that raises
+//! its code when checked.
+
+mod sema_util;
+
+use irl_compiler::sema::{SemaConfig, codes};
+use std::path::PathBuf;
+
+fn docs_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/errors")
+}
+
+fn in_sema_range(code: &str) -> bool {
+    let b = code.as_bytes();
+    code.len() == 5
+        && matches!(b.first(), Some(b'E' | b'W'))
+        && code[1..].parse::<u32>().is_ok_and(|n| (100..=499).contains(&n))
+}
+
+/// The tag and text of the first fenced block after `## Example`.
+fn example(page: &str) -> Option<(String, String)> {
+    let after = page.split_once("## Example")?.1;
+    let open = after.find("```")?;
+    let rest = &after[open + 3..];
+    let (tag, body) = rest.split_once('\n')?;
+    let end = body.find("```")?;
+    Some((tag.trim().to_string(), body[..end].to_string()))
+}
+
+#[test]
+fn every_code_has_a_page() {
+    for code in codes::ALL {
+        let path = docs_dir().join(format!("{code}.md"));
+        let page = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("{} missing: {e}", path.display()));
+        assert!(page.starts_with(&format!("# {code}: ")), "{code}: bad title");
+        assert!(page.contains("## Fix"), "{code}: no Fix section");
+    }
+}
+
+#[test]
+fn every_page_in_range_has_an_example_raising_its_code() {
+    let mut checked = 0;
+    let entries = std::fs::read_dir(docs_dir()).expect("docs/errors exists");
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(code) = name.strip_suffix(".md") else { continue };
+        if !in_sema_range(code) {
+            continue;
+        }
+        assert!(
+            codes::ALL.iter().any(|c| c.as_str() == code),
+            "{code}.md documents a code sema does not define"
+        );
+        let page = std::fs::read_to_string(entry.path()).expect("readable page");
+        let (tag, text) = example(&page).unwrap_or_else(|| panic!("{code}: no example"));
+        let r = match tag.as_str() {
+            "irl" => sema_util::run(&text),
+            "irl-datalist" => sema_util::run_with(
+                "PROGRAM t;\nBEGIN\nENDPROGRAM\n",
+                Some(&text),
+                &SemaConfig::default(),
+            ),
+            other => panic!("{code}: unexpected example tag `{other}`"),
+        };
+        assert!(
+            r.diags.iter().any(|d| d.code.as_str() == code),
+            "{code}: the example does not raise it:\n{}",
+            irl_diagnostics::render::human(&r.map, &r.diags, false)
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, codes::ALL.len());
+}
+
+#[test]
+fn error_case_files_raise_their_expected_code_at_their_line() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/cases/errors");
+    let mut seen = std::collections::BTreeSet::new();
+    for entry in std::fs::read_dir(&dir).expect("tests/cases/errors exists").flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(num) = name
+            .strip_prefix('e')
+            .or_else(|| name.strip_prefix('w'))
+            .and_then(|n| n.get(..4))
+            .and_then(|n| n.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if !(100..=499).contains(&num) || !name.ends_with(".irl") {
+            continue;
+        }
+        let src = std::fs::read_to_string(entry.path()).expect("readable case");
+        let first = src.lines().next().unwrap_or("");
+        let spec = first
+            .trim()
+            .strip_prefix("{ expect:")
+            .and_then(|s| s.strip_suffix('}'))
+            .unwrap_or_else(|| panic!("{name}: first line is not `{{ expect: CODE line N }}`"));
+        let mut parts = spec.split_whitespace();
+        let code = parts.next().unwrap_or("");
+        let line: usize = parts
+            .nth(1)
+            .and_then(|l| l.parse().ok())
+            .unwrap_or_else(|| panic!("{name}: no line in {spec}"));
+        let r = sema_util::run(&src);
+        let found = sema_util::codes(&r);
+        assert!(
+            found.iter().any(|(c, l)| c == code && *l == line),
+            "{name}: expected {code} at line {line}, got {found:?}"
+        );
+        seen.insert(code.to_string());
+    }
+    for code in codes::ALL {
+        assert!(seen.contains(code.as_str()), "no case file for {code}");
+    }
+}

@@ -1,0 +1,122 @@
+//! The parser and validator never panic: random bytes, random text, and random
+//! mutations (byte flips, deletions, insertions, line swaps) of the valid corpus.
+
+mod common;
+
+use irl_diagnostics::FileId;
+use proptest::prelude::*;
+
+fn run(src: &str) {
+    if let Ok(m) = irl_ir::parse(FileId(0), src) {
+        let _ = irl_ir::validate(&m);
+        // Whatever parsed also prints and parses back.
+        let printed = irl_ir::print(&m);
+        let again = irl_ir::parse(FileId(0), &printed);
+        assert!(
+            again.is_ok(),
+            "printed text of a parsed module parses:\n{printed}"
+        );
+    }
+}
+
+fn corpus() -> Vec<String> {
+    common::ir_files("ir").into_iter().map(|(_, t)| t).collect()
+}
+
+#[derive(Debug, Clone)]
+enum Edit {
+    Flip(usize, u8),
+    Delete(usize, usize),
+    Insert(usize, String),
+    SwapLines(usize, usize),
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Edit::Flip(i, b)),
+        (any::<usize>(), 0usize..40).prop_map(|(i, n)| Edit::Delete(i, n)),
+        (
+            any::<usize>(),
+            prop::sample::select(vec![
+                "{",
+                "}",
+                "%0",
+                "%99",
+                "#0",
+                "$R_SPEED",
+                "\n",
+                " = ",
+                ", ",
+                "@1:1[0:0..1]",
+                "label x\n",
+                "goto x\n",
+                "break\n",
+                "loop {\n",
+                "..",
+                "\"",
+                "'",
+                "-",
+                "9e999",
+                "18446744073709551616",
+                "array[1..0] of int",
+                "ref ",
+                "\u{e7}",
+            ])
+            .prop_map(str::to_string)
+        )
+            .prop_map(|(i, s)| Edit::Insert(i, s)),
+        (any::<usize>(), any::<usize>()).prop_map(|(a, b)| Edit::SwapLines(a, b)),
+    ]
+}
+
+fn apply(src: &str, edits: &[Edit]) -> String {
+    let mut bytes = src.as_bytes().to_vec();
+    for e in edits {
+        let n = bytes.len().max(1);
+        match e {
+            Edit::Flip(i, b) => {
+                if let Some(x) = bytes.get_mut(i % n) {
+                    *x = *b;
+                }
+            }
+            Edit::Delete(i, k) => {
+                let s = (i % n).min(bytes.len());
+                let e = (s + k).min(bytes.len());
+                bytes.drain(s..e);
+            }
+            Edit::Insert(i, s) => {
+                let at = (i % n).min(bytes.len());
+                bytes.splice(at..at, s.bytes());
+            }
+            Edit::SwapLines(a, b) => {
+                let text = String::from_utf8_lossy(&bytes).into_owned();
+                let mut lines: Vec<&str> = text.split('\n').collect();
+                let l = lines.len();
+                lines.swap(a % l, b % l);
+                bytes = lines.join("\n").into_bytes();
+            }
+        }
+    }
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        run(&String::from_utf8_lossy(&bytes));
+    }
+
+    #[test]
+    fn random_ir_like_text_never_panics(s in "[a-z%$#@0-9 .,:=\\[\\]{}()\\n\"'-]{0,300}") {
+        run(&s);
+    }
+
+    #[test]
+    fn mutated_corpus_never_panics(which in any::<usize>(), edits in prop::collection::vec(edit(), 1..6)) {
+        let files = corpus();
+        let src = &files[which % files.len()];
+        run(&apply(src, &edits));
+    }
+}
