@@ -7,8 +7,8 @@ use std::sync::Arc;
 use irl_trajectory::composite::joint_limit_check;
 use irl_trajectory::{
     AxisLimits, Blend, CartesianLimits, CartesianPath, CompositeBuilder, Continuity, JointState,
-    PathTiming, Placement, ProfileKind, PtpPlanner, Segment, Trajectory, ViaPoint, ViaTiming,
-    joint, profile,
+    PathTiming, Placement, ProfileKind, PtpPlanner, Segment, Synchronization, Trajectory, ViaPoint,
+    ViaTiming, joint, profile,
 };
 use nalgebra::{DVector, Isometry3, Point3, Translation3, UnitQuaternion};
 use proptest::prelude::*;
@@ -100,12 +100,14 @@ proptest! {
     #[test]
     fn synchronised_ptp_stays_within_limits_and_ends_together(
         kind in kind_strategy(),
+        phase in any::<bool>(),
         axes in prop::collection::vec((-3.0f64..3.0, -3.0f64..3.0, limits_strategy()), 1..7),
     ) {
         let start = DVector::from_iterator(axes.len(), axes.iter().map(|a| a.0));
         let goal = DVector::from_iterator(axes.len(), axes.iter().map(|a| a.1));
         let limits: Vec<AxisLimits> = axes.iter().map(|a| if kind == ProfileKind::JerkLimited { a.2 } else { AxisLimits { jerk: f64::INFINITY, ..a.2 } }).collect();
-        let t = PtpPlanner::new(kind).plan_joint(&start, &goal, &limits).unwrap();
+        let synchronization = if phase { Synchronization::Phase } else { Synchronization::Time };
+        let t = PtpPlanner { kind, synchronization }.plan_joint(&start, &goal, &limits).unwrap();
         for axis in t.axes() {
             if axis.duration() > 0.0 {
                 prop_assert!((axis.duration() - t.duration()).abs() < 1e-9 * (1.0 + t.duration()));
