@@ -203,6 +203,28 @@ impl ModuleBuilder {
             .collect()
     }
 
+    /// The motion parameters a move has when the program gives none: each one the `R_…`
+    /// system variable (declared with [`ModuleBuilder::system_vars`]), read at the move.
+    /// `None` when a system variable is missing. Override fields for explicit `WITH`
+    /// parameters.
+    pub fn default_motion_params(&self) -> Option<crate::inst::MotionParams> {
+        let g = |v: SystemVar| -> Option<Operand> {
+            self.module.global_by_name(v.name()).map(Operand::from)
+        };
+        Some(crate::inst::MotionParams {
+            speed: g(SystemVar::Speed)?,
+            speed_ori: g(SystemVar::SpeedOri)?,
+            speed_ptp: g(SystemVar::SpeedPtp)?,
+            acc: g(SystemVar::Acc)?,
+            acc_ptp: g(SystemVar::AccPtp)?,
+            c_ptp: g(SystemVar::CPtp)?,
+            c_cp: g(SystemVar::CCp)?,
+            time: None,
+            tool: g(SystemVar::Tool)?,
+            base: g(SystemVar::Base)?,
+        })
+    }
+
     /// Declare a routine (its signature) so that calls may refer to it before its body
     /// is built.
     pub fn declare(

@@ -37,6 +37,17 @@ pub enum Operand {
     Lit(Literal),
 }
 
+impl Operand {
+    /// The sign of an int literal (a FOR step known statically); `None` when the value is
+    /// only known at run time.
+    pub fn int_sign(&self) -> Option<std::cmp::Ordering> {
+        match self {
+            Operand::Lit(Literal::Int(i)) => Some(i.cmp(&0)),
+            _ => None,
+        }
+    }
+}
+
 impl From<Place> for Operand {
     fn from(p: Place) -> Operand {
         Operand::Place(p)
@@ -229,6 +240,17 @@ pub enum MoveKind {
     Ptp,
     Lin,
     Circle,
+}
+
+impl MoveKind {
+    /// The IRL keyword: `PTP`, `LIN`, `CIRCLE`.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            MoveKind::Ptp => "PTP",
+            MoveKind::Lin => "LIN",
+            MoveKind::Circle => "CIRCLE",
+        }
+    }
 }
 
 /// What a move travels to.

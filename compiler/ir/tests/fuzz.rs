@@ -9,7 +9,7 @@ use proptest::prelude::*;
 fn run(src: &str) {
     if let Ok(m) = irl_ir::parse(FileId(0), src) {
         let _ = irl_ir::validate(&m);
-        // Whatever parsed also prints and parses back.
+        // Whatever parsed also prints, parses back equal, and prints the same again.
         let printed = irl_ir::print(&m);
         let again = irl_ir::parse(FileId(0), &printed);
         assert!(
@@ -118,5 +118,41 @@ proptest! {
         let files = corpus();
         let src = &files[which % files.len()];
         run(&apply(src, &edits));
+    }
+}
+
+/// The same properties with many more cases; run optimised:
+/// `cargo test --release -p irl-ir --test fuzz`.
+#[cfg(not(debug_assertions))]
+mod heavy {
+    use super::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 20_000, ..ProptestConfig::default() })]
+
+        #[test]
+        fn heavy_mutated_corpus_never_panics(which in any::<usize>(), edits in prop::collection::vec(edit(), 1..12)) {
+            let files = corpus();
+            let src = &files[which % files.len()];
+            run(&apply(src, &edits));
+        }
+
+        #[test]
+        fn heavy_random_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..2000)) {
+            run(&String::from_utf8_lossy(&bytes));
+        }
+    }
+}
+
+/// Deep nesting is rejected with a diagnostic instead of exhausting the stack.
+#[test]
+fn deep_nesting_is_an_error_not_a_stack_overflow() {
+    let n = 100_000;
+    let blocks = format!("module m\nmain m() {{\n{}", "loop {\n".repeat(n));
+    let values = format!("module m\nconst #c: int = {}", "{".repeat(n));
+    let types = format!("module m\nvar $v: {}int\n", "list of ".repeat(n));
+    for src in [blocks, values, types] {
+        let d = irl_ir::parse(FileId(0), &src).expect_err("rejected");
+        assert!(d.iter().any(|d| d.message.contains("nesting deeper")));
     }
 }

@@ -30,6 +30,7 @@ pub fn parse(file: FileId, src: &str) -> Result<Module, Vec<Diagnostic>> {
         routines: HashMap::new(),
         ctx: None,
         parsed_routines: 0,
+        depth: 0,
     };
     p.module();
     diags.append(&mut p.diags);
@@ -63,6 +64,36 @@ struct Parser {
     routines: HashMap<String, Handle<Routine>>,
     ctx: Option<RoutineCtx>,
     parsed_routines: usize,
+    /// Nesting depth of blocks, types and values, bounded by [`MAX_DEPTH`] so that no
+    /// input can exhaust the stack (of the parser, the validator or the printer).
+    depth: u32,
+}
+
+/// Deepest nesting of blocks, types or aggregate values the parser accepts.
+const MAX_DEPTH: u32 = 64;
+
+impl Parser {
+    /// Enter one nesting level; past [`MAX_DEPTH`] report once and give up the file.
+    fn enter(&mut self) -> PResult<()> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            let span = self.here();
+            self.error(
+                codes::SYNTAX_ERROR,
+                span,
+                format!("nesting deeper than {MAX_DEPTH} levels"),
+                "too deep",
+            );
+            // Skip to the end: nothing after this point can be trusted.
+            self.pos = self.toks.len().saturating_sub(1);
+            return Err(Failed);
+        }
+        Ok(())
+    }
+
+    fn leave(&mut self) {
+        self.depth = self.depth.saturating_sub(1);
+    }
 }
 
 const EOF_TOKEN: Token = Token {
@@ -86,12 +117,21 @@ impl Parser {
         &self.token(self.pos + n).tok
     }
 
+    /// Consume the current token. Its kind is moved out (the parser never looks at the
+    /// kind of a consumed token again, only at its span), so no string is copied.
     fn bump(&mut self) -> Token {
-        let t = self.token(self.pos).clone();
-        if self.pos < self.toks.len() {
-            self.pos += 1;
+        match self.toks.get_mut(self.pos) {
+            Some(t) if t.tok != Tok::Eof => {
+                self.pos += 1;
+                Token {
+                    tok: std::mem::replace(&mut t.tok, Tok::Newline),
+                    start: t.start,
+                    end: t.end,
+                }
+            }
+            Some(t) => t.clone(),
+            None => EOF_TOKEN,
         }
-        t
     }
 
     fn span_of(&self, i: usize) -> Span {
@@ -160,11 +200,11 @@ impl Parser {
     }
 
     fn ident(&mut self, what: &str) -> PResult<String> {
-        match self.peek().clone() {
-            Tok::Ident(s) => {
-                self.bump();
-                Ok(s)
-            }
+        if !matches!(self.peek(), Tok::Ident(_)) {
+            return Err(self.unexpected(what));
+        }
+        match self.bump().tok {
+            Tok::Ident(s) => Ok(s),
             _ => Err(self.unexpected(what)),
         }
     }
@@ -261,16 +301,9 @@ impl Parser {
         self.prescan_routines();
         self.skip_newlines();
         let header_start = self.pos;
-        let header = (|| -> PResult<String> {
-            self.keyword("module")?;
-            let name = self.ident("the module name")?;
-            self.eol()?;
-            Ok(name)
-        })();
-        self.m.decl_spans.module = self.span_from(header_start);
-        match header {
-            Ok(name) => self.m.name = name,
-            Err(Failed) => self.recover(),
+        let header = self.module_header(header_start);
+        if header.is_err() {
+            self.recover();
         }
         loop {
             self.skip_newlines();
@@ -304,14 +337,20 @@ impl Parser {
         }
     }
 
+    fn module_header(&mut self, start: usize) -> PResult<()> {
+        self.keyword("module")?;
+        self.m.name = self.ident("the module name")?;
+        self.m.decl_spans.module = self.span_from(start);
+        self.eol()
+    }
+
     /// Collect routine names first so calls may refer forward.
     fn prescan_routines(&mut self) {
         let mut depth = 0i64;
         let mut line_start = true;
-        let mut i = 0;
-        while i < self.toks.len() {
-            let t = self.token(i).tok.clone();
-            match &t {
+        let mut found = Vec::new();
+        for (i, t) in self.toks.iter().enumerate() {
+            match &t.tok {
                 Tok::LBrace => depth += 1,
                 Tok::RBrace => depth -= 1,
                 Tok::Ident(w)
@@ -319,28 +358,30 @@ impl Parser {
                         && line_start
                         && matches!(w.as_str(), "main" | "proc" | "func") =>
                 {
-                    if let Tok::Ident(name) = self.token(i + 1).tok.clone() {
-                        let span = self.span_of(i + 1);
-                        if self.routines.contains_key(&name) {
-                            self.error(
-                                codes::DUPLICATE_NAME,
-                                span,
-                                format!("routine `{name}` is declared twice"),
-                                "second declaration",
-                            );
-                        } else {
-                            let h = self
-                                .m
-                                .routines
-                                .append(Routine::new(name.clone(), RoutineKind::Procedure), span);
-                            self.routines.insert(name, h);
-                        }
+                    if let Some(Tok::Ident(name)) = self.toks.get(i + 1).map(|t| &t.tok) {
+                        found.push((name.clone(), i + 1));
                     }
                 }
                 _ => {}
             }
-            line_start = t == Tok::Newline;
-            i += 1;
+            line_start = t.tok == Tok::Newline;
+        }
+        for (name, i) in found {
+            let span = self.span_of(i);
+            if self.routines.contains_key(&name) {
+                self.error(
+                    codes::DUPLICATE_NAME,
+                    span,
+                    format!("routine `{name}` is declared twice"),
+                    "second declaration",
+                );
+            } else {
+                let h = self
+                    .m
+                    .routines
+                    .append(Routine::new(name.clone(), RoutineKind::Procedure), span);
+                self.routines.insert(name, h);
+            }
         }
     }
 
@@ -467,15 +508,26 @@ impl Parser {
         self.eol()
     }
 
-    fn direction(&mut self) -> PResult<Direction> {
-        match self.ident("`input` or `output`")?.as_str() {
-            "input" => Ok(Direction::Input),
-            "output" => Ok(Direction::Output),
-            _ => {
-                self.pos = self.pos.saturating_sub(1);
-                Err(self.unexpected("`input` or `output`"))
+    /// One of the keywords `choices`, consumed only when it matches.
+    fn one_of<T: Copy>(&mut self, what: &str, choices: &[(&str, T)]) -> PResult<T> {
+        let found = match self.peek() {
+            Tok::Ident(w) => choices.iter().find(|(k, _)| k == w).map(|(_, v)| *v),
+            _ => None,
+        };
+        match found {
+            Some(v) => {
+                self.bump();
+                Ok(v)
             }
+            None => Err(self.unexpected(what)),
         }
+    }
+
+    fn direction(&mut self) -> PResult<Direction> {
+        self.one_of(
+            "`input` or `output`",
+            &[("input", Direction::Input), ("output", Direction::Output)],
+        )
     }
 
     fn type_decl(&mut self, start: usize) -> PResult<()> {
@@ -528,6 +580,13 @@ impl Parser {
     }
 
     fn ty(&mut self, decl_start: usize) -> PResult<Handle<Type>> {
+        self.enter()?;
+        let r = self.ty_inner(decl_start);
+        self.leave();
+        r
+    }
+
+    fn ty_inner(&mut self, decl_start: usize) -> PResult<Handle<Type>> {
         let start = self.pos;
         let span = self.here();
         let word = self.ident("a type")?;
@@ -574,6 +633,13 @@ impl Parser {
     }
 
     fn const_value(&mut self) -> PResult<ConstValue> {
+        self.enter()?;
+        let r = self.const_value_inner();
+        self.leave();
+        r
+    }
+
+    fn const_value_inner(&mut self) -> PResult<ConstValue> {
         match self.peek().clone() {
             Tok::Int(i) => {
                 self.bump();
@@ -863,7 +929,17 @@ impl Parser {
 
     /// Instructions up to (not including) the closing `}` of the block.
     fn block(&mut self) -> Block {
-        let mut b = Block::new();
+        let b = Block::new();
+        if self.enter().is_err() {
+            self.leave();
+            return b;
+        }
+        let b = self.block_lines(b);
+        self.leave();
+        b
+    }
+
+    fn block_lines(&mut self, mut b: Block) -> Block {
         loop {
             self.skip_newlines();
             match self.peek() {
@@ -993,9 +1069,11 @@ impl Parser {
 
     fn place(&mut self) -> PResult<Place> {
         let span = self.here();
-        match self.peek().clone() {
+        if !matches!(self.peek(), Tok::Percent(_) | Tok::Dollar(_)) {
+            return Err(self.unexpected("a place (`%name`, `%N` or `$name`)"));
+        }
+        match self.bump().tok {
             Tok::Percent(n) => {
-                self.bump();
                 if n.bytes().all(|b| b.is_ascii_digit()) {
                     let i = n.parse::<usize>().unwrap_or(usize::MAX);
                     return Ok(Place::Temp(Handle::from_index(i)));
@@ -1014,18 +1092,15 @@ impl Parser {
                     "not declared in this routine",
                 ))
             }
-            Tok::Dollar(n) => {
-                self.bump();
-                match self.globals.get(&n) {
-                    Some(h) => Ok(Place::Global(*h)),
-                    None => Err(self.error(
-                        codes::UNKNOWN_NAME,
-                        span,
-                        format!("unknown global `${n}`"),
-                        "not declared",
-                    )),
-                }
-            }
+            Tok::Dollar(n) => match self.globals.get(&n) {
+                Some(h) => Ok(Place::Global(*h)),
+                None => Err(self.error(
+                    codes::UNKNOWN_NAME,
+                    span,
+                    format!("unknown global `${n}`"),
+                    "not declared",
+                )),
+            },
             _ => Err(self.unexpected("a place (`%name`, `%N` or `$name`)")),
         }
     }
@@ -1047,10 +1122,14 @@ impl Parser {
 
     fn operand(&mut self) -> PResult<Operand> {
         let span = self.here();
-        match self.peek().clone() {
-            Tok::Percent(_) | Tok::Dollar(_) => Ok(Operand::Place(self.place()?)),
+        match self.peek() {
+            Tok::Percent(_) | Tok::Dollar(_) => return Ok(Operand::Place(self.place()?)),
+            Tok::Hash(_) | Tok::Int(_) | Tok::Real(_) | Tok::Str(_) | Tok::Char(_) => {}
+            Tok::Ident(w) if w == "true" || w == "false" => {}
+            _ => return Err(self.unexpected("an operand")),
+        }
+        match self.bump().tok {
             Tok::Hash(n) => {
-                self.bump();
                 if n.bytes().all(|b| b.is_ascii_digit()) {
                     let i = n.parse::<usize>().unwrap_or(usize::MAX);
                     return Ok(Operand::Const(Handle::from_index(i)));
@@ -1065,26 +1144,11 @@ impl Parser {
                     )),
                 }
             }
-            Tok::Int(i) => {
-                self.bump();
-                Ok(Operand::Lit(Literal::Int(i)))
-            }
-            Tok::Real(x) => {
-                self.bump();
-                Ok(Operand::Lit(Literal::Real(x)))
-            }
-            Tok::Str(s) => {
-                self.bump();
-                Ok(Operand::Lit(Literal::Str(s)))
-            }
-            Tok::Char(c) => {
-                self.bump();
-                Ok(Operand::Lit(Literal::Char(c)))
-            }
-            Tok::Ident(w) if w == "true" || w == "false" => {
-                self.bump();
-                Ok(Operand::Lit(Literal::Bool(w == "true")))
-            }
+            Tok::Int(i) => Ok(Operand::Lit(Literal::Int(i))),
+            Tok::Real(x) => Ok(Operand::Lit(Literal::Real(x))),
+            Tok::Str(s) => Ok(Operand::Lit(Literal::Str(s))),
+            Tok::Char(c) => Ok(Operand::Lit(Literal::Char(c))),
+            Tok::Ident(w) => Ok(Operand::Lit(Literal::Bool(w == "true"))),
             _ => Err(self.unexpected("an operand")),
         }
     }
@@ -1330,15 +1394,14 @@ impl Parser {
                 self.expect(Tok::Comma, "`,`")?;
                 let name = self.operand()?;
                 self.expect(Tok::Comma, "`,`")?;
-                let mode = match self.ident("a file mode `r`, `w` or `a`")?.as_str() {
-                    "r" => FileMode::Read,
-                    "w" => FileMode::Write,
-                    "a" => FileMode::Append,
-                    _ => {
-                        self.pos = self.pos.saturating_sub(1);
-                        return Err(self.unexpected("a file mode `r`, `w` or `a`"));
-                    }
-                };
+                let mode = self.one_of(
+                    "a file mode `r`, `w` or `a`",
+                    &[
+                        ("r", FileMode::Read),
+                        ("w", FileMode::Write),
+                        ("a", FileMode::Append),
+                    ],
+                )?;
                 Inst::Open { file, name, mode }
             }
             "close" => Inst::Close {
@@ -1504,15 +1567,14 @@ impl Parser {
     }
 
     fn move_inst(&mut self, start: usize) -> PResult<Inst> {
-        let kind = match self.ident("`ptp`, `lin` or `circle`")?.as_str() {
-            "ptp" => MoveKind::Ptp,
-            "lin" => MoveKind::Lin,
-            "circle" => MoveKind::Circle,
-            _ => {
-                self.pos = self.pos.saturating_sub(1);
-                return Err(self.unexpected("`ptp`, `lin` or `circle`"));
-            }
-        };
+        let kind = self.one_of(
+            "`ptp`, `lin` or `circle`",
+            &[
+                ("ptp", MoveKind::Ptp),
+                ("lin", MoveKind::Lin),
+                ("circle", MoveKind::Circle),
+            ],
+        )?;
         let incremental = if self.is_ident("inc") {
             self.bump();
             true

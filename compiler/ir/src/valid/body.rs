@@ -489,7 +489,8 @@ impl<'a> Checker<'a> {
                 if let Some(t) = self.read(o, defined, span) {
                     let path = self.is_path_of_points(t, joint_ok);
                     if !(self.is_point(t, joint_ok) || path) {
-                        let msg = format!("a {kind:?} move cannot go to a `{}`", self.tn(t));
+                        let msg =
+                            format!("a {} move cannot go to a `{}`", kind.keyword(), self.tn(t));
                         bad(self, msg, "not a motion target");
                     } else if path && kind == MoveKind::Circle {
                         bad(
@@ -537,7 +538,7 @@ impl<'a> Checker<'a> {
             }
             (_, Some(_)) => bad(
                 self,
-                format!("a {kind:?} move has no via point"),
+                format!("a {} move has no via point", kind.keyword()),
                 "unexpected via",
             ),
             (_, None) => {}

@@ -332,6 +332,7 @@ fn moves_check_targets_and_parameters() {
         ]),
     );
     let base = params(mb.module());
+    assert_eq!(mb.default_motion_params(), Some(base.clone()));
     let mut rb = mb.routine("t", RoutineKind::Main, &[]);
     let mv = |kind, target: Operand, via: Option<Operand>, params: MotionParams| Inst::Move {
         kind,
@@ -364,6 +365,12 @@ fn moves_check_targets_and_parameters() {
             codes::MOVE_PARAM
         ]
     );
+}
+
+#[test]
+fn default_motion_params_need_the_system_variables() {
+    let mb = ModuleBuilder::new("t");
+    assert_eq!(mb.default_motion_params(), None);
 }
 
 #[test]
