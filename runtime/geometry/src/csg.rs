@@ -63,7 +63,10 @@ pub type NodePath = Vec<usize>;
 /// Why a tree could not be evaluated.
 #[derive(Clone, Debug, PartialEq)]
 pub enum CsgError {
-    Primitive { path: NodePath, error: PrimitiveError },
+    Primitive {
+        path: NodePath,
+        error: PrimitiveError,
+    },
     /// A placement that is not affine or whose linear part is singular.
     BadPlacement { path: NodePath, reason: String },
     /// A mesh leaf that is not a closed, consistently oriented solid.
@@ -109,7 +112,11 @@ pub fn check_placement(m: &Matrix4<f64>) -> Result<(), String> {
         ));
     }
     let det = m.fixed_view::<3, 3>(0, 0).determinant();
-    let scale = m.fixed_view::<3, 3>(0, 0).norm().powi(3).max(f64::MIN_POSITIVE);
+    let scale = m
+        .fixed_view::<3, 3>(0, 0)
+        .norm()
+        .powi(3)
+        .max(f64::MIN_POSITIVE);
     if !(det.abs() > 1e-12 * scale) {
         return Err(format!("its linear part is singular (determinant {det})"));
     }
@@ -303,7 +310,12 @@ mod tests {
 
     #[test]
     fn empty_operations_and_disjoint_intersection_are_empty() {
-        assert!(CsgNode::op(CsgOp::Union, vec![]).evaluate().unwrap().is_empty());
+        assert!(
+            CsgNode::op(CsgOp::Union, vec![])
+                .evaluate()
+                .unwrap()
+                .is_empty()
+        );
         let far = unit_cube().placed(Matrix4::new_translation(&Vector3::new(5.0, 0.0, 0.0)));
         let m = CsgNode::op(CsgOp::Intersection, vec![unit_cube(), far])
             .evaluate()

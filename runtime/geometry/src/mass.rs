@@ -54,7 +54,10 @@ fn subexpressions(w0: f64, w1: f64, w2: f64) -> (f64, f64, f64, f64, f64, f64) {
 
 /// The ten volume integrals ∫1, ∫x, ∫y, ∫z, ∫x², ∫y², ∫z², ∫xy, ∫yz, ∫zx over the solid
 /// bounded by `triangles`, with coordinates taken relative to `origin`.
-fn volume_integrals(triangles: impl Iterator<Item = [Point3<f64>; 3]>, origin: Point3<f64>) -> [f64; 10] {
+fn volume_integrals(
+    triangles: impl Iterator<Item = [Point3<f64>; 3]>,
+    origin: Point3<f64>,
+) -> [f64; 10] {
     let mut s = [0.0f64; 10];
     for [p0, p1, p2] in triangles {
         let (a, b, c) = (p0 - origin, p1 - origin, p2 - origin);

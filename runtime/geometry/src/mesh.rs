@@ -168,18 +168,25 @@ impl TriMesh {
     /// Merge vertices with bit-identical coordinates (what STL import needs: STL stores
     /// every triangle's corners separately). Triangles keep their order.
     pub fn weld_exact(&mut self) {
-        let mut index: std::collections::HashMap<[u64; 3], u32> =
-            std::collections::HashMap::with_capacity(self.vertices.len() / 2 + 1);
-        let mut new_vertices = Vec::new();
-        let mut remap = Vec::with_capacity(self.vertices.len());
-        for v in &self.vertices {
-            // +0.0 and -0.0 are the same point.
-            let key = [v.x + 0.0, v.y + 0.0, v.z + 0.0].map(f64::to_bits);
-            let id = *index.entry(key).or_insert_with(|| {
-                new_vertices.push(*v);
-                (new_vertices.len() - 1) as u32
-            });
-            remap.push(id);
+        // Sort vertex ids by their coordinates' bits; equal points become neighbours.
+        // (+0.0 and -0.0 are the same point: adding 0.0 turns -0.0 into +0.0.)
+        let key = |v: &Point3<f64>| [v.x + 0.0, v.y + 0.0, v.z + 0.0].map(f64::to_bits);
+        let mut order: Vec<([u64; 3], u32)> = self
+            .vertices
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (key(v), i as u32))
+            .collect();
+        order.sort_unstable();
+        let mut remap = vec![0u32; self.vertices.len()];
+        let mut new_vertices: Vec<Point3<f64>> = Vec::new();
+        let mut last: Option<[u64; 3]> = None;
+        for &(k, i) in &order {
+            if last != Some(k) {
+                new_vertices.push(self.vertices[i as usize]); // ids come from 0..len
+                last = Some(k);
+            }
+            remap[i as usize] = (new_vertices.len() - 1) as u32;
         }
         for t in &mut self.triangles {
             // every old index is < remap.len() by the module invariant
@@ -217,7 +224,9 @@ mod tests {
     fn volume_and_mirror_keep_orientation() {
         let mut m = tetra();
         assert!((m.signed_volume() - 1.0 / 6.0).abs() < 1e-15);
-        m.transform(&Matrix4::new_nonuniform_scaling(&Vector3::new(-1.0, 1.0, 1.0)));
+        m.transform(&Matrix4::new_nonuniform_scaling(&Vector3::new(
+            -1.0, 1.0, 1.0,
+        )));
         assert!((m.signed_volume() - 1.0 / 6.0).abs() < 1e-15);
     }
 

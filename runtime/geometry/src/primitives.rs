@@ -23,15 +23,37 @@ pub const MAX_SUBDIVISIONS: u32 = 8;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Primitive {
     /// Box with edge lengths `size`, centred.
-    Box { size: Vector3<f64> },
-    Sphere { radius: f64, segments: u32 },
-    Icosphere { radius: f64, subdivisions: u32 },
+    Box {
+        size: Vector3<f64>,
+    },
+    Sphere {
+        radius: f64,
+        segments: u32,
+    },
+    Icosphere {
+        radius: f64,
+        subdivisions: u32,
+    },
     /// Cylinder, or truncated cone when the radii differ.
-    Cylinder { radius: f64, height: f64, segments: u32 },
+    Cylinder {
+        radius: f64,
+        height: f64,
+        segments: u32,
+    },
     /// Cone (or frustum) with radius `radius_bottom` at z = −h/2 and `radius_top` at +h/2.
-    Cone { radius_bottom: f64, radius_top: f64, height: f64, segments: u32 },
+    Cone {
+        radius_bottom: f64,
+        radius_top: f64,
+        height: f64,
+        segments: u32,
+    },
     /// Torus around z: `major` is the distance from the axis to the tube centre.
-    Torus { major: f64, minor: f64, segments: u32, tube_segments: u32 },
+    Torus {
+        major: f64,
+        minor: f64,
+        segments: u32,
+        tube_segments: u32,
+    },
 }
 
 /// A parameter that makes no solid.

@@ -7,7 +7,6 @@
 //! indices concerned, so a user can find the fault in a modelling tool.
 
 use crate::mesh::TriMesh;
-use std::collections::HashMap;
 use std::fmt;
 
 /// Relative area below which a triangle counts as degenerate: |(b−a)×(c−a)| compared
@@ -27,9 +26,17 @@ pub enum MeshIssue {
     /// An edge belongs to one triangle only: the mesh has a hole there.
     OpenEdge { a: u32, b: u32, triangle: usize },
     /// An edge belongs to more than two triangles.
-    NonManifoldEdge { a: u32, b: u32, triangles: Vec<usize> },
+    NonManifoldEdge {
+        a: u32,
+        b: u32,
+        triangles: Vec<usize>,
+    },
     /// Two triangles traverse edge a→b in the same direction: one of them is flipped.
-    InconsistentOrientation { a: u32, b: u32, triangles: [usize; 2] },
+    InconsistentOrientation {
+        a: u32,
+        b: u32,
+        triangles: [usize; 2],
+    },
     /// The mesh is closed but encloses a negative volume: all normals point inwards.
     InsideOut { signed_volume: f64 },
 }
@@ -88,9 +95,10 @@ pub fn validate(mesh: &TriMesh) -> MeshReport {
         issues.push(MeshIssue::Empty);
         return MeshReport { issues };
     }
-    // Undirected edge -> (triangle, runs from the smaller index to the larger).
-    let mut edges: HashMap<(u32, u32), Vec<(usize, bool)>> =
-        HashMap::with_capacity(mesh.triangles().len() * 3 / 2 + 1);
+    // Every directed edge as (smaller index, larger index, triangle, runs low -> high),
+    // sorted so that the uses of one undirected edge are adjacent: cheaper than a hash
+    // map of vectors for million-triangle meshes, and the report order is deterministic.
+    let mut uses: Vec<(u32, u32, u32, bool)> = Vec::with_capacity(mesh.triangles().len() * 3);
     for (t, tri) in mesh.triangles().iter().enumerate() {
         let [a, b, c] = *tri;
         if a == b || b == c || c == a {
@@ -107,31 +115,31 @@ pub fn validate(mesh: &TriMesh) -> MeshReport {
             issues.push(MeshIssue::ZeroArea { triangle: t });
         }
         for (p, q) in [(a, b), (b, c), (c, a)] {
-            edges
-                .entry((p.min(q), p.max(q)))
-                .or_default()
-                .push((t, p < q));
+            uses.push((p.min(q), p.max(q), t as u32, p < q));
         }
     }
-    let mut edge_list: Vec<_> = edges.into_iter().collect();
-    // Deterministic report order.
-    edge_list.sort_unstable_by_key(|(k, _)| *k);
+    uses.sort_unstable();
     let mut topology_ok = true;
-    for ((lo, hi), uses) in edge_list {
-        match uses.as_slice() {
-            [(t, forward)] => {
+    for group in uses.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        let (lo, hi) = (group[0].0, group[0].1); // chunks are never empty
+        match group {
+            [(_, _, t, forward)] => {
                 topology_ok = false;
                 let (a, b) = if *forward { (lo, hi) } else { (hi, lo) };
-                issues.push(MeshIssue::OpenEdge { a, b, triangle: *t });
+                issues.push(MeshIssue::OpenEdge {
+                    a,
+                    b,
+                    triangle: *t as usize,
+                });
             }
-            [(t0, f0), (t1, f1)] => {
+            [(_, _, t0, f0), (_, _, t1, f1)] => {
                 if f0 == f1 {
                     topology_ok = false;
                     let (a, b) = if *f0 { (lo, hi) } else { (hi, lo) };
                     issues.push(MeshIssue::InconsistentOrientation {
                         a,
                         b,
-                        triangles: [*t0, *t1],
+                        triangles: [*t0 as usize, *t1 as usize],
                     });
                 }
             }
@@ -140,7 +148,7 @@ pub fn validate(mesh: &TriMesh) -> MeshReport {
                 issues.push(MeshIssue::NonManifoldEdge {
                     a: lo,
                     b: hi,
-                    triangles: uses.iter().map(|(t, _)| *t).collect(),
+                    triangles: group.iter().map(|u| u.2 as usize).collect(),
                 });
             }
         }
@@ -221,7 +229,11 @@ mod tests {
             vec![[0, 1, 2]],
         )
         .unwrap();
-        assert!(validate(&m).issues.contains(&MeshIssue::ZeroArea { triangle: 0 }));
+        assert!(
+            validate(&m)
+                .issues
+                .contains(&MeshIssue::ZeroArea { triangle: 0 })
+        );
         assert_eq!(validate(&TriMesh::default()).issues, vec![MeshIssue::Empty]);
     }
 

@@ -52,11 +52,14 @@ fn codes_raised(page: &str) -> Vec<String> {
         // Every object the example defines is asked for by name, as `irlsim mass
         // --object NAME` would (an object left out for its errors then gives E3216).
         for line in example.lines() {
-            let name = line.trim().strip_prefix("[objects.").and_then(|r| r.strip_suffix(']'));
-            if let Some(name) = name {
-                if let Err(d) = f.mass_properties(name) {
-                    diags.push(d);
-                }
+            let name = line
+                .trim()
+                .strip_prefix("[objects.")
+                .and_then(|r| r.strip_suffix(']'));
+            if let Some(name) = name
+                && let Err(d) = f.mass_properties(name)
+            {
+                diags.push(d);
             }
         }
     }
@@ -67,8 +70,12 @@ fn codes_raised(page: &str) -> Vec<String> {
 fn every_code_has_a_page() {
     for code in ALL {
         let p = pages_dir().join(format!("{code}.md"));
-        let text = std::fs::read_to_string(&p).unwrap_or_else(|_| panic!("{} missing", p.display()));
-        assert!(text.starts_with(&format!("# {code}: ")), "{code}: title line");
+        let text =
+            std::fs::read_to_string(&p).unwrap_or_else(|_| panic!("{} missing", p.display()));
+        assert!(
+            text.starts_with(&format!("# {code}: ")),
+            "{code}: title line"
+        );
         assert!(text.contains("## Fix"), "{code}: Fix section");
     }
 }
@@ -84,10 +91,16 @@ fn every_page_example_raises_its_code() {
         if !(stem.starts_with("E32") || stem.starts_with("W32")) {
             continue;
         }
-        assert!(ALL.iter().any(|c| c.as_str() == stem), "{stem} has a page but no constant");
+        assert!(
+            ALL.iter().any(|c| c.as_str() == stem),
+            "{stem} has a page but no constant"
+        );
         let page = std::fs::read_to_string(&path).expect("page");
         let raised = codes_raised(&page);
-        assert!(raised.iter().any(|c| c == stem), "{stem}: example raised {raised:?}");
+        assert!(
+            raised.iter().any(|c| c == stem),
+            "{stem}: example raised {raised:?}"
+        );
         checked += 1;
     }
     assert_eq!(checked, ALL.len());

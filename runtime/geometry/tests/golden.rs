@@ -36,11 +36,20 @@ fn translated(m: &TriMesh, x: f64, y: f64, z: f64) -> TriMesh {
 #[test]
 fn box_1x2x3_at_1_2_3_is_exact() {
     let g = &golden()["box_1x2x3_at_(1,2,3)_rho1"];
-    let b = translated(&primitives::cuboid(Vector3::new(1.0, 2.0, 3.0)).unwrap(), 1.0, 2.0, 3.0);
+    let b = translated(
+        &primitives::cuboid(Vector3::new(1.0, 2.0, 3.0)).unwrap(),
+        1.0,
+        2.0,
+        3.0,
+    );
     let m = MassProperties::of_mesh(&b, 1.0);
     assert!((m.volume - f(&g["volume"])).abs() < 1e-12);
     assert!((m.com - vec3(&g["com"])).norm() < 1e-12);
-    assert!((m.inertia - mat3(&g["I_com"])).amax() < 1e-12, "{}", m.inertia);
+    assert!(
+        (m.inertia - mat3(&g["I_com"])).amax() < 1e-12,
+        "{}",
+        m.inertia
+    );
 }
 
 #[test]
@@ -59,7 +68,11 @@ fn unit_right_tetrahedron_is_exact() {
     let m = MassProperties::of_mesh(&t, 1.0);
     assert!((m.volume - f(&g["volume"])).abs() < 1e-12);
     assert!((m.com - vec3(&g["com"])).norm() < 1e-12);
-    assert!((m.inertia - mat3(&g["I_com"])).amax() < 1e-12, "{}", m.inertia);
+    assert!(
+        (m.inertia - mat3(&g["I_com"])).amax() < 1e-12,
+        "{}",
+        m.inertia
+    );
     // About the origin: diagonal 1/30, off-diagonal −1/120 (golden note).
     let o = m.inertia_about(&Vector3::zeros());
     let expected = Matrix3::from_fn(|i, j| if i == j { 1.0 / 30.0 } else { -1.0 / 120.0 });
@@ -78,10 +91,20 @@ fn icospheres_match_trimesh_and_converge() {
         assert_eq!(mesh.triangles().len() as u64, r["faces"].as_u64().unwrap());
         let m = MassProperties::of_mesh(&mesh, 1.0);
         // Same tessellation as trimesh: agreement to rounding, not just discretisation.
-        assert!((m.volume - f(&r["volume"])).abs() < 1e-12, "sub {sub}: {}", m.volume);
-        assert!((m.inertia[(2, 2)] - f(&r["Izz"])).abs() < 1e-12, "sub {sub}");
+        assert!(
+            (m.volume - f(&r["volume"])).abs() < 1e-12,
+            "sub {sub}: {}",
+            m.volume
+        );
+        assert!(
+            (m.inertia[(2, 2)] - f(&r["Izz"])).abs() < 1e-12,
+            "sub {sub}"
+        );
         let error = exact_v - m.volume;
-        assert!(error > 0.0 && error < last_error, "inscribed meshes converge from below");
+        assert!(
+            error > 0.0 && error < last_error,
+            "inscribed meshes converge from below"
+        );
         assert!(exact_i - m.inertia[(2, 2)] > 0.0);
         last_error = error;
     }
@@ -136,8 +159,13 @@ fn cube_minus_ball_matches_manifold3d() {
         let tree = CsgNode::op(
             CsgOp::Difference,
             vec![
-                CsgNode::primitive(Primitive::Box { size: Vector3::new(1.0, 1.0, 1.0) }),
-                CsgNode::primitive(Primitive::Sphere { radius: 0.65, segments: seg }),
+                CsgNode::primitive(Primitive::Box {
+                    size: Vector3::new(1.0, 1.0, 1.0),
+                }),
+                CsgNode::primitive(Primitive::Sphere {
+                    radius: 0.65,
+                    segments: seg,
+                }),
             ],
         );
         let mesh = tree.evaluate().unwrap();
@@ -146,7 +174,10 @@ fn cube_minus_ball_matches_manifold3d() {
         assert!((v - f(&r["volume"])).abs() < 1e-9, "seg {seg}: {v}");
         assert_eq!(mesh.triangles().len() as u64, r["tris"].as_u64().unwrap());
         assert_eq!(genus(&mesh), r["genus"].as_i64().unwrap());
-        assert!(v > exact && v < last, "converges to the exact volume from above");
+        assert!(
+            v > exact && v < last,
+            "converges to the exact volume from above"
+        );
         last = v;
     }
 }
@@ -154,9 +185,16 @@ fn cube_minus_ball_matches_manifold3d() {
 #[test]
 fn offset_cubes_union_and_intersection_are_exact() {
     let g = &golden()["csg_two_unit_cubes_offset_0.5"];
-    let unit = || CsgNode::primitive(Primitive::Box { size: Vector3::new(1.0, 1.0, 1.0) });
+    let unit = || {
+        CsgNode::primitive(Primitive::Box {
+            size: Vector3::new(1.0, 1.0, 1.0),
+        })
+    };
     let shifted = || unit().placed(Matrix4::new_translation(&Vector3::new(0.5, 0.5, 0.5)));
-    for (op, key) in [(CsgOp::Union, "union_volume"), (CsgOp::Intersection, "intersection_volume")] {
+    for (op, key) in [
+        (CsgOp::Union, "union_volume"),
+        (CsgOp::Intersection, "intersection_volume"),
+    ] {
         let mesh = CsgNode::op(op, vec![unit(), shifted()]).evaluate().unwrap();
         assert!(validate(&mesh).is_valid());
         let v = MassProperties::of_mesh(&mesh, 1.0).volume;

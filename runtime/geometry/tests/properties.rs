@@ -2,8 +2,8 @@
 //! the parallel-axis theorem says; CSG identities hold on volumes.
 
 use irl_geometry::MassProperties;
-use irl_geometry::primitives;
 use irl_geometry::mass::skew;
+use irl_geometry::primitives;
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 

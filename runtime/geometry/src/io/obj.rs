@@ -25,9 +25,12 @@ pub fn read_obj(bytes: &[u8]) -> Result<TriMesh, MeshFileError> {
             }
         };
         let content = text.split('#').next().unwrap_or("");
-        let mut words = content
-            .split_ascii_whitespace()
-            .map(|w| (w, line_start + (w.as_ptr() as usize - text.as_ptr() as usize)));
+        let mut words = content.split_ascii_whitespace().map(|w| {
+            (
+                w,
+                line_start + (w.as_ptr() as usize - text.as_ptr() as usize),
+            )
+        });
         let Some((keyword, _)) = words.next() else {
             continue;
         };
@@ -42,13 +45,17 @@ pub fn read_obj(bytes: &[u8]) -> Result<TriMesh, MeshFileError> {
                             "a vertex needs three coordinates",
                         ));
                     };
-                    *c = w.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                        MeshFileError::at(
-                            at,
-                            Some(line_no),
-                            format!("expected a finite number, found `{w}`"),
-                        )
-                    })?;
+                    *c = w
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|v| v.is_finite())
+                        .ok_or_else(|| {
+                            MeshFileError::at(
+                                at,
+                                Some(line_no),
+                                format!("expected a finite number, found `{w}`"),
+                            )
+                        })?;
                 }
                 vertices.push(Point3::new(xyz[0], xyz[1], xyz[2]));
             }
@@ -73,7 +80,10 @@ pub fn read_obj(bytes: &[u8]) -> Result<TriMesh, MeshFileError> {
                     return Err(MeshFileError::at(
                         line_start,
                         Some(line_no),
-                        format!("a face needs at least 3 vertices, this one has {}", corners.len()),
+                        format!(
+                            "a face needs at least 3 vertices, this one has {}",
+                            corners.len()
+                        ),
                     ));
                 }
                 for k in 1..corners.len() - 1 {

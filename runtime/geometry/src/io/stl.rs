@@ -11,10 +11,10 @@ const RECORD: usize = 50;
 /// Read an STL file, binary or ASCII. A file is binary when its size matches the
 /// triangle count in its header (some binary files start with `solid` too).
 pub fn read_stl(bytes: &[u8]) -> Result<TriMesh, MeshFileError> {
-    if let Some(count) = binary_count(bytes) {
-        if HEADER + 4 + RECORD * count == bytes.len() {
-            return read_binary(bytes, count);
-        }
+    if let Some(count) = binary_count(bytes)
+        && HEADER + 4 + RECORD * count == bytes.len()
+    {
+        return read_binary(bytes, count);
     }
     let starts_solid = bytes
         .iter()
@@ -76,8 +76,8 @@ fn read_binary(bytes: &[u8], count: usize) -> Result<TriMesh, MeshFileError> {
         }
         triangles.push([base, base + 1, base + 2]);
     }
-    let mut mesh = TriMesh::new(vertices, triangles)
-        .map_err(|e| MeshFileError::at(0, None, e.to_string()))?;
+    let mut mesh =
+        TriMesh::new(vertices, triangles).map_err(|e| MeshFileError::at(0, None, e.to_string()))?;
     mesh.weld_exact();
     Ok(mesh)
 }
@@ -185,7 +185,10 @@ fn read_ascii(bytes: &[u8]) -> Result<TriMesh, MeshFileError> {
                 return Err(MeshFileError::at(
                     at,
                     Some(line),
-                    format!("expected `solid`, found `{}`", String::from_utf8_lossy(word)),
+                    format!(
+                        "expected `solid`, found `{}`",
+                        String::from_utf8_lossy(word)
+                    ),
                 ));
             }
         }
@@ -232,8 +235,8 @@ fn read_ascii(bytes: &[u8]) -> Result<TriMesh, MeshFileError> {
             }
         }
     }
-    let mut mesh = TriMesh::new(vertices, triangles)
-        .map_err(|e| MeshFileError::at(0, None, e.to_string()))?;
+    let mut mesh =
+        TriMesh::new(vertices, triangles).map_err(|e| MeshFileError::at(0, None, e.to_string()))?;
     mesh.weld_exact();
     Ok(mesh)
 }
@@ -322,7 +325,10 @@ endsolid t
 
     #[test]
     fn errors_carry_the_place() {
-        let bad = ASCII_TETRA.replace("vertex 0 1 0\n  vertex 1 0 0", "vertex 0 x 0\n  vertex 1 0 0");
+        let bad = ASCII_TETRA.replace(
+            "vertex 0 1 0\n  vertex 1 0 0",
+            "vertex 0 x 0\n  vertex 1 0 0",
+        );
         let e = read_stl(bad.as_bytes()).unwrap_err();
         assert_eq!(e.line, Some(5));
         assert_eq!(&bad.as_bytes()[e.offset..e.offset + 1], b"x");

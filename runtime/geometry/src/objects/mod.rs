@@ -12,6 +12,9 @@
 //! a primitive's parameters or in the boolean library; those errors carry the span of the
 //! CSG node concerned.
 
+// Errors are the project's `Diagnostic`, on the cold path: their size does not matter.
+#![allow(clippy::result_large_err)]
+
 pub mod codes;
 mod parse;
 
@@ -164,7 +167,10 @@ impl ObjectsFile {
         placement: Isometry3<f64>,
     ) -> Result<NodeId, Diagnostic> {
         let Some(obj) = self.objects.get(i) else {
-            return Err(Diagnostic::error(E3216_NO_SUCH_OBJECT, "internal: bad part index"));
+            return Err(Diagnostic::error(
+                E3216_NO_SUCH_OBJECT,
+                "internal: bad part index",
+            ));
         };
         match &obj.body {
             Body::Solid { density, .. } => {
@@ -184,7 +190,10 @@ impl ObjectsFile {
 
     fn solid_mesh(&self, obj: &ObjectDef) -> Result<TriMesh, Diagnostic> {
         let Body::Solid { tree, spans, .. } = &obj.body else {
-            return Err(Diagnostic::error(E3216_NO_SUCH_OBJECT, "internal: not a solid"));
+            return Err(Diagnostic::error(
+                E3216_NO_SUCH_OBJECT,
+                "internal: not a solid",
+            ));
         };
         let mesh = tree.evaluate().map_err(|e| csg_diagnostic(&e, spans))?;
         if mesh.is_empty() || !(mesh.signed_volume() > 0.0) {
@@ -211,7 +220,10 @@ impl ObjectsFile {
 
     fn as_csg(&self, i: usize) -> Result<CsgNode, Diagnostic> {
         let Some(obj) = self.objects.get(i) else {
-            return Err(Diagnostic::error(E3216_NO_SUCH_OBJECT, "internal: bad part index"));
+            return Err(Diagnostic::error(
+                E3216_NO_SUCH_OBJECT,
+                "internal: bad part index",
+            ));
         };
         match &obj.body {
             Body::Solid { .. } => Ok(CsgNode::mesh(self.solid_mesh(obj)?)),
@@ -248,16 +260,19 @@ fn csg_diagnostic(e: &CsgError, spans: &SpanTree) -> Diagnostic {
             format!("the placement is not usable: {reason}"),
         )
         .with_primary(span, "placement of this node"),
-        CsgError::InvalidMesh { reason, .. } => {
-            Diagnostic::error(E3212_MESH_NOT_SOLID, format!("mesh is not a solid: {reason}"))
-                .with_primary(span, "this mesh")
-        }
+        CsgError::InvalidMesh { reason, .. } => Diagnostic::error(
+            E3212_MESH_NOT_SOLID,
+            format!("mesh is not a solid: {reason}"),
+        )
+        .with_primary(span, "this mesh"),
         CsgError::Library { status, .. } => Diagnostic::error(
             E3217_EMPTY_SOLID,
             format!("the mesh boolean failed ({status})"),
         )
         .with_primary(span, "while evaluating this node")
-        .with_help("this is a bug in the boolean library or its use; please report it with the file"),
+        .with_help(
+            "this is a bug in the boolean library or its use; please report it with the file",
+        ),
     }
 }
 

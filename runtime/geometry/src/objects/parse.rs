@@ -63,7 +63,10 @@ fn kind_name(v: &DeValue<'_>) -> &'static str {
     }
 }
 
-fn entry<'a, 'i>(t: &'a DeTable<'i>, key: &str) -> Option<(&'a Spanned<std::borrow::Cow<'i, str>>, &'a Value<'i>)> {
+fn entry<'a, 'i>(
+    t: &'a DeTable<'i>,
+    key: &str,
+) -> Option<(&'a Spanned<std::borrow::Cow<'i, str>>, &'a Value<'i>)> {
     t.iter().find(|(k, _)| k.get_ref().as_ref() == key)
 }
 
@@ -87,7 +90,13 @@ impl<'m> Parser<'m> {
         Span::new(self.file, r.start, r.end)
     }
 
-    fn error(&mut self, code: Code, span: Span, message: impl Into<String>, label: impl Into<String>) -> &mut Diagnostic {
+    fn error(
+        &mut self,
+        code: Code,
+        span: Span,
+        message: impl Into<String>,
+        label: impl Into<String>,
+    ) -> &mut Diagnostic {
         self.diags
             .push(Diagnostic::error(code, message).with_primary(span, label));
         let last = self.diags.len() - 1;
@@ -113,8 +122,11 @@ impl<'m> Parser<'m> {
                 continue;
             }
             let span = self.span(k.span());
-            let mut d = Diagnostic::error(E3202_UNKNOWN_KEY, format!("unknown key `{key}` in {context}"))
-                .with_primary(span, "not a key of this table");
+            let mut d = Diagnostic::error(
+                E3202_UNKNOWN_KEY,
+                format!("unknown key `{key}` in {context}"),
+            )
+            .with_primary(span, "not a key of this table");
             d = match closest(key, allowed.iter().copied()) {
                 Some(s) => d.with_fix(format!("did you mean `{s}`?"), span, s),
                 None => d.with_help(format!("the keys here are: {}", allowed.join(", "))),
@@ -135,7 +147,9 @@ impl<'m> Parser<'m> {
 
     fn number(&mut self, v: &Value<'_>) -> Option<f64> {
         let parsed = match v.get_ref() {
-            DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix()).ok().map(|i| i as f64),
+            DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
+                .ok()
+                .map(|i| i as f64),
             DeValue::Float(f) => f.as_str().parse::<f64>().ok(),
             _ => {
                 self.bad_value(v, "a number");
@@ -146,7 +160,12 @@ impl<'m> Parser<'m> {
             Some(x) if x.is_finite() => Some(x),
             _ => {
                 let span = self.span(v.span());
-                self.error(E3203_BAD_VALUE, span, "expected a finite number", "not finite");
+                self.error(
+                    E3203_BAD_VALUE,
+                    span,
+                    "expected a finite number",
+                    "not finite",
+                );
                 None
             }
         }
@@ -154,11 +173,19 @@ impl<'m> Parser<'m> {
 
     fn count(&mut self, v: &Value<'_>) -> Option<u32> {
         match v.get_ref() {
-            DeValue::Integer(i) => match i64::from_str_radix(i.as_str(), i.radix()).ok().and_then(|i| u32::try_from(i).ok()) {
+            DeValue::Integer(i) => match i64::from_str_radix(i.as_str(), i.radix())
+                .ok()
+                .and_then(|i| u32::try_from(i).ok())
+            {
                 Some(n) => Some(n),
                 None => {
                     let span = self.span(v.span());
-                    self.error(E3203_BAD_VALUE, span, "expected a non-negative count", "out of range");
+                    self.error(
+                        E3203_BAD_VALUE,
+                        span,
+                        "expected a non-negative count",
+                        "out of range",
+                    );
                     None
                 }
             },
@@ -196,7 +223,13 @@ impl<'m> Parser<'m> {
         ok.then_some(out)
     }
 
-    fn require<'a, 'i>(&mut self, t: &'a DeTable<'i>, at: Span, key: &str, context: &str) -> Option<&'a Value<'i>> {
+    fn require<'a, 'i>(
+        &mut self,
+        t: &'a DeTable<'i>,
+        at: Span,
+        key: &str,
+        context: &str,
+    ) -> Option<&'a Value<'i>> {
         match entry(t, key) {
             Some((_, v)) => Some(v),
             None => {
@@ -219,58 +252,76 @@ impl<'m> Parser<'m> {
                 let r = e.span().unwrap_or(0..0);
                 let span = self.span(r);
                 let message = e.message().trim().to_string();
-                self.error(E3201_TOML_SYNTAX, span, format!("invalid TOML: {message}"), message);
+                self.error(
+                    E3201_TOML_SYNTAX,
+                    span,
+                    format!("invalid TOML: {message}"),
+                    message,
+                );
                 return None;
             }
         };
         let root = doc.get_ref();
-        self.check_keys(root, &["defaults", "materials", "objects"], "an objects file");
-        if let Some((_, v)) = entry(root, "defaults") {
-            if let Some(t) = self.table(v, "a table `[defaults]`") {
-                self.check_keys(t, &["segments"], "`[defaults]`");
-                if let Some((_, s)) = entry(t, "segments") {
-                    if let Some(n) = self.count(s) {
-                        self.default_segments = n;
-                    }
-                }
+        self.check_keys(
+            root,
+            &["defaults", "materials", "objects"],
+            "an objects file",
+        );
+        if let Some((_, v)) = entry(root, "defaults")
+            && let Some(t) = self.table(v, "a table `[defaults]`")
+        {
+            self.check_keys(t, &["segments"], "`[defaults]`");
+            if let Some((_, s)) = entry(t, "segments")
+                && let Some(n) = self.count(s)
+            {
+                self.default_segments = n;
             }
         }
-        if let Some((_, v)) = entry(root, "materials") {
-            if let Some(t) = self.table(v, "a table `[materials]` of densities") {
-                for (k, v) in t.iter() {
-                    if let Some(d) = self.number(v) {
-                        if d > 0.0 {
-                            self.materials.insert(k.get_ref().to_string(), d);
-                        } else {
-                            let span = self.span(v.span());
-                            self.error(E3203_BAD_VALUE, span, format!("density {d} is not positive"), "density in kg/m³ must be > 0");
-                        }
+        if let Some((_, v)) = entry(root, "materials")
+            && let Some(t) = self.table(v, "a table `[materials]` of densities")
+        {
+            for (k, v) in t.iter() {
+                if let Some(d) = self.number(v) {
+                    if d > 0.0 {
+                        self.materials.insert(k.get_ref().to_string(), d);
+                    } else {
+                        let span = self.span(v.span());
+                        self.error(
+                            E3203_BAD_VALUE,
+                            span,
+                            format!("density {d} is not positive"),
+                            "density in kg/m³ must be > 0",
+                        );
                     }
                 }
             }
         }
         let mut objects = Vec::new();
         let mut had_errors = Vec::new();
-        if let Some((_, v)) = entry(root, "objects") {
-            if let Some(t) = self.table(v, "a table `[objects]`") {
-                let mut entries: Vec<_> = t.iter().collect();
-                entries.sort_by_key(|(k, _)| k.span().start);
-                for (k, v) in entries {
-                    let before = self.diags.len();
-                    let name_span = self.span(k.span());
-                    let body = self.object(k.get_ref(), name_span, v);
-                    if let Some(body) = body {
-                        if self.diags.len() == before {
-                            objects.push(ObjectDef {
-                                name: k.get_ref().to_string(),
-                                span: name_span,
-                                body,
-                            });
-                            continue;
-                        }
+        // Parts of assemblies dropped for other errors: their names are still checked.
+        let mut orphans = Vec::new();
+        if let Some((_, v)) = entry(root, "objects")
+            && let Some(t) = self.table(v, "a table `[objects]`")
+        {
+            let mut entries: Vec<_> = t.iter().collect();
+            entries.sort_by_key(|(k, _)| k.span().start);
+            for (k, v) in entries {
+                let before = self.diags.len();
+                let name_span = self.span(k.span());
+                let body = self.object(k.get_ref(), name_span, v);
+                match body {
+                    Some(body) if self.diags.len() == before => {
+                        objects.push(ObjectDef {
+                            name: k.get_ref().to_string(),
+                            span: name_span,
+                            body,
+                        });
+                        continue;
                     }
-                    had_errors.push(k.get_ref().to_string());
+                    Some(Body::Composite(parts)) => orphans.extend(parts),
+                    _ => {}
                 }
+                had_errors.push(k.get_ref().to_string());
             }
         }
         let mut file = ObjectsFile {
@@ -278,6 +329,14 @@ impl<'m> Parser<'m> {
             objects,
         };
         self.resolve_parts(&mut file, &had_errors);
+        // Names with errors of their own are still good suggestions.
+        let mut names: Vec<String> = file.objects.iter().map(|o| o.name.clone()).collect();
+        names.extend(had_errors.iter().cloned());
+        for p in &orphans {
+            if !names.contains(&p.target) {
+                self.diags.push(unknown_object(p, &names));
+            }
+        }
         Some(file)
     }
 
@@ -305,7 +364,10 @@ impl<'m> Parser<'m> {
                     format!("{context} has neither `shape` nor `parts`"),
                     "nothing to compute",
                 )
-                .help = Some("give it a `shape` (with a `material` or `density`) or a list of `parts`".into());
+                .help = Some(
+                    "give it a `shape` (with a `material` or `density`) or a list of `parts`"
+                        .into(),
+                );
                 None
             }
             (Some((_, shape)), None) => {
@@ -364,7 +426,10 @@ impl<'m> Parser<'m> {
                     format!("{context} needs `material` or `density`"),
                     "no material",
                 )
-                .help = Some("add `material = \"steel\"` (or another material) or `density = <kg/m³>`".into());
+                .help = Some(
+                    "add `material = \"steel\"` (or another material) or `density = <kg/m³>`"
+                        .into(),
+                );
                 None
             }
             (Some((_, m)), None) => {
@@ -377,9 +442,11 @@ impl<'m> Parser<'m> {
                 }
                 let span = self.span(m.span());
                 let names: Vec<String> = self.materials.keys().cloned().collect();
-                let suggestion = closest(name, names.iter().map(String::as_str)).map(str::to_string);
-                let mut d = Diagnostic::error(E3205_UNKNOWN_MATERIAL, format!("unknown material `{name}`"))
-                    .with_primary(span, "not in the material table");
+                let suggestion =
+                    closest(name, names.iter().map(String::as_str)).map(str::to_string);
+                let mut d =
+                    Diagnostic::error(E3205_UNKNOWN_MATERIAL, format!("unknown material `{name}`"))
+                        .with_primary(span, "not in the material table");
                 d = match suggestion {
                     Some(s) => d.with_fix(format!("did you mean `{s}`?"), span, format!("\"{s}\"")),
                     None => d.with_help("define it under `[materials]` (name = density in kg/m³) or use a built-in material"),
@@ -394,7 +461,12 @@ impl<'m> Parser<'m> {
                     Some(d)
                 } else {
                     let span = self.span(v.span());
-                    self.error(E3203_BAD_VALUE, span, format!("density {d} is not positive"), "density in kg/m³ must be > 0");
+                    self.error(
+                        E3203_BAD_VALUE,
+                        span,
+                        format!("density {d} is not positive"),
+                        "density in kg/m³ must be > 0",
+                    );
                     None
                 }
             }
@@ -432,7 +504,13 @@ impl<'m> Parser<'m> {
         if let Some((_, v)) = entry(t, "rotate") {
             match self.numbers::<3>(v) {
                 // Fixed axes X, then Y, then Z, in degrees: R = Rz·Ry·Rx.
-                Some([rx, ry, rz]) => rotation = UnitQuaternion::from_euler_angles(rx.to_radians(), ry.to_radians(), rz.to_radians()),
+                Some([rx, ry, rz]) => {
+                    rotation = UnitQuaternion::from_euler_angles(
+                        rx.to_radians(),
+                        ry.to_radians(),
+                        rz.to_radians(),
+                    )
+                }
                 None => ok = false,
             }
         }
@@ -442,35 +520,59 @@ impl<'m> Parser<'m> {
     fn node(&mut self, v: &Value<'_>, depth: usize) -> Option<(CsgNode, SpanTree)> {
         let span = self.span(v.span());
         if depth > MAX_DEPTH {
-            self.error(E3203_BAD_VALUE, span, format!("CSG tree deeper than {MAX_DEPTH} levels"), "too deep");
+            self.error(
+                E3203_BAD_VALUE,
+                span,
+                format!("CSG tree deeper than {MAX_DEPTH} levels"),
+                "too deep",
+            );
             return None;
         }
         let t = self.table(v, "a CSG node (a table such as `{ box = [1, 1, 1] }`)")?;
         let mut allowed: Vec<&str> = SHAPE_KEYS.iter().chain(PLACEMENT_KEYS).copied().collect();
         allowed.push("scale");
         self.check_keys(t, &allowed, "a CSG node");
-        let shapes: Vec<_> = t.iter().filter(|(k, _)| SHAPE_KEYS.contains(&k.get_ref().as_ref())).collect();
+        let shapes: Vec<_> = t
+            .iter()
+            .filter(|(k, _)| SHAPE_KEYS.contains(&k.get_ref().as_ref()))
+            .collect();
         let (key, value) = match shapes.as_slice() {
             [one] => (one.0.get_ref().to_string(), one.1),
             [] => {
-                self.error(E3213_CONFLICTING_KEYS, span, "a CSG node needs a shape", "no shape key")
-                    .help = Some(format!("give exactly one of: {}", SHAPE_KEYS.join(", ")));
+                self.error(
+                    E3213_CONFLICTING_KEYS,
+                    span,
+                    "a CSG node needs a shape",
+                    "no shape key",
+                )
+                .help = Some(format!("give exactly one of: {}", SHAPE_KEYS.join(", ")));
                 return None;
             }
             [_, second, ..] => {
                 let s = self.span(second.0.span());
-                self.error(E3213_CONFLICTING_KEYS, s, "a CSG node has more than one shape", "second shape key")
-                    .with_secondary_mut(span, "in this node")
-                    .help = Some("put several shapes under `union = [...]` (or another operation)".into());
+                self.error(
+                    E3213_CONFLICTING_KEYS,
+                    s,
+                    "a CSG node has more than one shape",
+                    "second shape key",
+                )
+                .with_secondary_mut(span, "in this node")
+                .help =
+                    Some("put several shapes under `union = [...]` (or another operation)".into());
                 return None;
             }
         };
-        if key != "mesh" {
-            if let Some((k, _)) = entry(t, "scale") {
-                let s = self.span(k.span());
-                self.error(E3213_CONFLICTING_KEYS, s, "`scale` applies to `mesh` nodes only", "not a mesh node")
-                    .help = Some("use `matrix` to scale a primitive, or change its size".into());
-            }
+        if key != "mesh"
+            && let Some((k, _)) = entry(t, "scale")
+        {
+            let s = self.span(k.span());
+            self.error(
+                E3213_CONFLICTING_KEYS,
+                s,
+                "`scale` applies to `mesh` nodes only",
+                "not a mesh node",
+            )
+            .help = Some("use `matrix` to scale a primitive, or change its size".into());
         }
         let mut children = Vec::new();
         let shape = match key.as_str() {
@@ -508,7 +610,12 @@ impl<'m> Parser<'m> {
                             x
                         } else {
                             let sp = self.span(s.span());
-                            self.error(E3203_BAD_VALUE, sp, format!("scale {x} is not positive"), "must be > 0");
+                            self.error(
+                                E3203_BAD_VALUE,
+                                sp,
+                                format!("scale {x} is not positive"),
+                                "must be > 0",
+                            );
                             return None;
                         }
                     }
@@ -539,9 +646,14 @@ impl<'m> Parser<'m> {
                 if let Some((k, _)) = entry(t, other) {
                     let s = self.span(k.span());
                     let ms = self.span(mk.span());
-                    self.error(E3213_CONFLICTING_KEYS, s, format!("`{other}` and `matrix` on one node"), "either this")
-                        .with_secondary_mut(ms, "or this")
-                        .help = Some("fold the translation and rotation into the matrix".into());
+                    self.error(
+                        E3213_CONFLICTING_KEYS,
+                        s,
+                        format!("`{other}` and `matrix` on one node"),
+                        "either this",
+                    )
+                    .with_secondary_mut(ms, "or this")
+                    .help = Some("fold the translation and rotation into the matrix".into());
                     return None;
                 }
             }
@@ -562,8 +674,15 @@ impl<'m> Parser<'m> {
             }
             if let Err(reason) = check_placement(&mat) {
                 let s = self.span(m.span());
-                self.error(E3209_BAD_PLACEMENT, s, format!("the placement matrix is not usable: {reason}"), "not an invertible affine transform")
-                    .help = Some("the last row must be [0, 0, 0, 1] and the upper 3×3 block invertible".into());
+                self.error(
+                    E3209_BAD_PLACEMENT,
+                    s,
+                    format!("the placement matrix is not usable: {reason}"),
+                    "not an invertible affine transform",
+                )
+                .help = Some(
+                    "the last row must be [0, 0, 0, 1] and the upper 3×3 block invertible".into(),
+                );
                 return None;
             }
             return Some(mat);
@@ -574,7 +693,9 @@ impl<'m> Parser<'m> {
     fn primitive(&mut self, key: &str, v: &Value<'_>) -> Option<Primitive> {
         if key == "box" {
             let size = self.numbers::<3>(v)?;
-            return Some(Primitive::Box { size: Vector3::from(size) });
+            return Some(Primitive::Box {
+                size: Vector3::from(size),
+            });
         }
         let span = self.span(v.span());
         let t = self.table(v, &format!("a table of `{key}` parameters"))?;
@@ -607,7 +728,10 @@ impl<'m> Parser<'m> {
             "sphere" => {
                 let radius = num(self, "radius", None);
                 let segments = segs(self, "segments");
-                Primitive::Sphere { radius: radius?, segments: segments? }
+                Primitive::Sphere {
+                    radius: radius?,
+                    segments: segments?,
+                }
             }
             "icosphere" => {
                 let radius = num(self, "radius", None);
@@ -615,27 +739,44 @@ impl<'m> Parser<'m> {
                     Some((_, v)) => self.count(v),
                     None => Some(3),
                 };
-                Primitive::Icosphere { radius: radius?, subdivisions: subdivisions? }
+                Primitive::Icosphere {
+                    radius: radius?,
+                    subdivisions: subdivisions?,
+                }
             }
             "cylinder" => {
                 let radius = num(self, "radius", None);
                 let height = num(self, "height", None);
                 let segments = segs(self, "segments");
-                Primitive::Cylinder { radius: radius?, height: height?, segments: segments? }
+                Primitive::Cylinder {
+                    radius: radius?,
+                    height: height?,
+                    segments: segments?,
+                }
             }
             "cone" => {
                 let rb = num(self, "radius_bottom", None);
                 let rt = num(self, "radius_top", Some(0.0));
                 let height = num(self, "height", None);
                 let segments = segs(self, "segments");
-                Primitive::Cone { radius_bottom: rb?, radius_top: rt?, height: height?, segments: segments? }
+                Primitive::Cone {
+                    radius_bottom: rb?,
+                    radius_top: rt?,
+                    height: height?,
+                    segments: segments?,
+                }
             }
             _ => {
                 let major = num(self, "major", None);
                 let minor = num(self, "minor", None);
                 let segments = segs(self, "segments");
                 let tube = segs(self, "tube_segments");
-                Primitive::Torus { major: major?, minor: minor?, segments: segments?, tube_segments: tube? }
+                Primitive::Torus {
+                    major: major?,
+                    minor: minor?,
+                    segments: segments?,
+                    tube_segments: tube?,
+                }
             }
         })
     }
@@ -657,37 +798,58 @@ impl<'m> Parser<'m> {
 
     fn load_mesh(&mut self, path: &Path, rel: &str, span: Span) -> Option<Arc<TriMesh>> {
         let Some(format) = MeshFormat::from_path(path) else {
-            self.error(E3210_MESH_UNREADABLE, span, format!("`{rel}` is neither .stl nor .obj"), "unknown mesh format")
-                .help = Some("meshes are read from STL (binary or ASCII) and OBJ files".into());
+            self.error(
+                E3210_MESH_UNREADABLE,
+                span,
+                format!("`{rel}` is neither .stl nor .obj"),
+                "unknown mesh format",
+            )
+            .help = Some("meshes are read from STL (binary or ASCII) and OBJ files".into());
             return None;
         };
         let bytes = match std::fs::read(path) {
             Ok(b) => b,
             Err(e) => {
-                self.error(E3210_MESH_UNREADABLE, span, format!("cannot read mesh file `{}`: {e}", path.display()), "this file")
-                    .help = Some("paths are relative to the objects file's folder".into());
+                self.error(
+                    E3210_MESH_UNREADABLE,
+                    span,
+                    format!("cannot read mesh file `{}`: {e}", path.display()),
+                    "this file",
+                )
+                .help = Some("paths are relative to the objects file's folder".into());
                 return None;
             }
         };
         let mesh = match read_mesh(&bytes, format) {
             Ok(m) => m,
             Err(e) => {
-                let mut d = Diagnostic::error(E3211_MESH_MALFORMED, format!("`{rel}` is not a valid mesh file: {}", e.message));
+                let mut d = Diagnostic::error(
+                    E3211_MESH_MALFORMED,
+                    format!("`{rel}` is not a valid mesh file: {}", e.message),
+                );
                 match std::str::from_utf8(&bytes) {
                     // Text formats get a label in the mesh file itself.
                     Ok(text) => {
                         let id = self.map.add(path.display().to_string(), text);
-                        let end = text[e.offset.min(text.len())..]
-                            .find(|c: char| c.is_ascii_whitespace())
+                        // The label covers the offending word (readers report word
+                        // starts; `get` keeps a bad offset from panicking).
+                        let end = text
+                            .get(e.offset..)
+                            .and_then(|rest| rest.find(|c: char| c.is_ascii_whitespace()))
                             .map_or(text.len(), |n| e.offset + n);
                         d = d
-                            .with_primary(Span::new(id, e.offset, end.max(e.offset)), e.message.clone())
+                            .with_primary(
+                                Span::new(id, e.offset, end.max(e.offset)),
+                                e.message.clone(),
+                            )
                             .with_secondary(span, "mesh named here");
                     }
                     Err(_) => {
-                        d = d
-                            .with_primary(span, "mesh named here")
-                            .with_note(format!("at byte offset {} of `{}`", e.offset, path.display()));
+                        d = d.with_primary(span, "mesh named here").with_note(format!(
+                            "at byte offset {} of `{}`",
+                            e.offset,
+                            path.display()
+                        ));
                     }
                 }
                 self.diags.push(d);
@@ -710,6 +872,9 @@ impl<'m> Parser<'m> {
             )
             .with_primary(span, "this mesh")
             .with_help("close the holes and orient every face outwards in the modelling tool, then export again");
+            d = d.with_note(
+                "triangles are numbered from 0 in file order, vertices from 0 (in file order for OBJ)",
+            );
             for issue in report.issues.iter().take(5) {
                 d = d.with_note(issue.to_string());
             }
@@ -724,7 +889,12 @@ impl<'m> Parser<'m> {
 
     /// Point every part at its object, and reject unknown names and cycles.
     fn resolve_parts(&mut self, file: &mut ObjectsFile, had_errors: &[String]) {
-        let index: HashMap<String, usize> = file.objects.iter().enumerate().map(|(i, o)| (o.name.clone(), i)).collect();
+        let index: HashMap<String, usize> = file
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| (o.name.clone(), i))
+            .collect();
         let names: Vec<String> = file.objects.iter().map(|o| o.name.clone()).collect();
         let mut broken = vec![false; file.objects.len()];
         for (oi, obj) in file.objects.iter_mut().enumerate() {
@@ -737,12 +907,7 @@ impl<'m> Parser<'m> {
                             if had_errors.contains(&p.target) {
                                 continue; // already reported where it is defined
                             }
-                            let mut d = Diagnostic::error(E3206_UNKNOWN_OBJECT, format!("no object called `{}`", p.target))
-                                .with_primary(p.target_span, "not defined in this file");
-                            d = match closest(&p.target, names.iter().map(String::as_str)) {
-                                Some(s) => d.with_fix(format!("did you mean `{s}`?"), p.target_span, format!("\"{s}\"")),
-                                None => d.with_help("define it under `[objects.NAME]`"),
-                            };
+                            let d = unknown_object(p, &names);
                             self.diags.push(d);
                         }
                     }
@@ -765,11 +930,13 @@ impl<'m> Parser<'m> {
                 if broken[i] {
                     continue;
                 }
-                if let Body::Composite(parts) = &obj.body {
-                    if parts.iter().any(|p| broken.get(p.index).copied().unwrap_or(true)) {
-                        broken[i] = true;
-                        changed = true;
-                    }
+                if let Body::Composite(parts) = &obj.body
+                    && parts
+                        .iter()
+                        .any(|p| broken.get(p.index).copied().unwrap_or(true))
+                {
+                    broken[i] = true;
+                    changed = true;
                 }
             }
         }
@@ -794,7 +961,13 @@ impl<'m> Parser<'m> {
         }
     }
 
-    fn visit(&mut self, file: &ObjectsFile, i: usize, state: &mut [u8], broken: &mut [bool]) -> bool {
+    fn visit(
+        &mut self,
+        file: &ObjectsFile,
+        i: usize,
+        state: &mut [u8],
+        broken: &mut [bool],
+    ) -> bool {
         state[i] = 1;
         let mut bad = false;
         if let Body::Composite(parts) = &file.objects[i].body {
@@ -807,7 +980,10 @@ impl<'m> Parser<'m> {
                     self.error(
                         E3207_OBJECT_CYCLE,
                         p.target_span,
-                        format!("object `{}` contains itself through `{}`", file.objects[j].name, file.objects[i].name),
+                        format!(
+                            "object `{}` contains itself through `{}`",
+                            file.objects[j].name, file.objects[i].name
+                        ),
                         "this part closes a cycle",
                     )
                     .with_secondary_mut(file.objects[j].span, "object defined here")
@@ -825,6 +1001,23 @@ impl<'m> Parser<'m> {
             broken[i] = true;
         }
         bad
+    }
+}
+
+/// E3206 for a part whose object is not defined, with the closest name as a fix.
+fn unknown_object(p: &PartDef, names: &[String]) -> Diagnostic {
+    let d = Diagnostic::error(
+        E3206_UNKNOWN_OBJECT,
+        format!("no object called `{}`", p.target),
+    )
+    .with_primary(p.target_span, "not defined in this file");
+    match closest(&p.target, names.iter().map(String::as_str)) {
+        Some(s) => d.with_fix(
+            format!("did you mean `{s}`?"),
+            p.target_span,
+            format!("\"{s}\""),
+        ),
+        None => d.with_help("define it under `[objects.NAME]`"),
     }
 }
 

@@ -48,5 +48,33 @@ fn csg_errors_found_at_evaluation_have_the_node_span() {
     assert!(d.is_empty(), "{d:?}");
     let e = f.unwrap().mass_properties("a").unwrap_err();
     assert_eq!(e.code.as_str(), "E3208");
-    assert_eq!(map.snippet(e.primary_span().unwrap()), "{ sphere = { radius = -1 } }");
+    assert_eq!(
+        map.snippet(e.primary_span().unwrap()),
+        "{ sphere = { radius = -1 } }"
+    );
+}
+
+#[test]
+fn assembly_of_the_sample_keeps_each_part() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let text = include_str!("../../tests/data/sample.objects.toml");
+    let mut map = SourceMap::new();
+    let (f, d) = ObjectsFile::parse(&mut map, "sample.objects.toml", text, &dir);
+    assert!(d.is_empty(), "{d:?}");
+    let f = f.unwrap();
+    let (mut a, root) = f.assembly("handwheel").unwrap();
+    let parts = a.children(root).to_vec();
+    assert_eq!(parts.len(), 2);
+    let flange = f.mass_properties("flange").unwrap();
+    assert_eq!(a.own(parts[0]), Some(flange));
+    let before = a.total(root).unwrap();
+    // Moving the knob changes the wheel's centre of mass by m_knob·Δ/M, nothing else moves.
+    let knob = a.total(parts[1]).unwrap();
+    let mut moved = a.placement(parts[1]).unwrap();
+    moved.translation.vector.x += 0.01;
+    a.set_placement(parts[1], moved);
+    let after = a.total(root).unwrap();
+    assert!((after.com.x - before.com.x - knob.mass * 0.01 / before.mass).abs() < 1e-15);
+    assert_eq!(a.own(parts[0]), Some(flange));
+    assert!((after.mass - before.mass).abs() < 1e-15);
 }
