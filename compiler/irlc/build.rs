@@ -26,7 +26,11 @@ fn main() {
     let mut out = String::from("/// Every docs/errors page: (code, markdown), sorted by code.\n");
     out.push_str("pub static ERROR_PAGES: &[(&str, &str)] = &[\n");
     for (code, path) in &pages {
-        let _ = writeln!(out, "    ({code:?}, include_str!({:?})),", path.display().to_string());
+        let _ = writeln!(
+            out,
+            "    ({code:?}, include_str!({:?})),",
+            path.display().to_string()
+        );
     }
     out.push_str("];\n");
     let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").unwrap_or_default());
@@ -39,5 +43,7 @@ fn main() {
 /// `E0001`, `W0501`: a letter E or W then four digits.
 fn is_code(s: &str) -> bool {
     let b = s.as_bytes();
-    b.len() == 5 && matches!(b.first(), Some(b'E' | b'W')) && b.iter().skip(1).all(u8::is_ascii_digit)
+    b.len() == 5
+        && matches!(b.first(), Some(b'E' | b'W'))
+        && b.iter().skip(1).all(u8::is_ascii_digit)
 }

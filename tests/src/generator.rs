@@ -104,7 +104,10 @@ impl Gen {
 
     fn header(&mut self, seed: u64) {
         self.line(0, &format!("PROGRAM cell_{seed};"));
-        self.line(0, &format!("{{ Generated cell program (irl_tests::generator, seed {seed}). }}"));
+        self.line(
+            0,
+            &format!("{{ Generated cell program (irl_tests::generator, seed {seed}). }}"),
+        );
         self.line(0, "CONST");
         self.line(1, "INT  : PARTS_PER_TRAY := 12, MAX_RETRIES := 3;");
         self.line(1, "REAL : PITCH := 42.5, LIFT := 80.0, FEED := 150.0;");
@@ -115,7 +118,9 @@ impl Gen {
         self.line(2, "REAL : mass;");
         self.line(1, "ENDRECORD;");
         self.line(0, "VAR");
-        let inputs: Vec<String> = (1..=SIGNALS).map(|i| format!("sensor_{i} AT {i}")).collect();
+        let inputs: Vec<String> = (1..=SIGNALS)
+            .map(|i| format!("sensor_{i} AT {i}"))
+            .collect();
         self.line(1, &format!("INPUT BOOL : {};", inputs.join(", ")));
         self.line(1, &format!("INPUT INT : product_code AT {};", SIGNALS + 1));
         let outputs: Vec<String> = (1..=SIGNALS).map(|i| format!("valve_{i} AT {i}")).collect();
@@ -237,14 +242,20 @@ impl Gen {
             5 => {
                 let pt = self.point();
                 let speed = self.rng.range(20, 80);
-                self.line(indent, &format!("MOVE PTP {pt} WITH SPEED_PTP := {speed}.0;"));
+                self.line(
+                    indent,
+                    &format!("MOVE PTP {pt} WITH SPEED_PTP := {speed}.0;"),
+                );
             }
             6 => {
                 let pt = self.point();
                 let speed = self.rng.range(10, 60) * 10;
                 let blend = self.rng.range(1, 20);
                 self.line(indent, &format!("p := {pt}.PSE * approach;"));
-                self.line(indent, &format!("MOVE LIN p WITH SPEED := {speed}.0, C_CP := {blend}.0;"));
+                self.line(
+                    indent,
+                    &format!("MOVE LIN p WITH SPEED := {speed}.0, C_CP := {blend}.0;"),
+                );
             }
             7 => {
                 self.line(indent, "q := q + shift;");
@@ -261,7 +272,10 @@ impl Gen {
                 self.line(indent, "left_tray.mass := left_tray.mass + y;");
                 self.line(indent, "IF left_tray.count >= PARTS_PER_TRAY THEN");
                 self.line(indent + 1, "left_tray.count := 0;");
-                self.line(indent + 1, "right_tray.frame := left_tray.frame * approach;");
+                self.line(
+                    indent + 1,
+                    "right_tray.frame := left_tray.frame * approach;",
+                );
                 self.line(indent, "ENDIF;");
             }
             10 if !self.procs.is_empty() => {
@@ -279,7 +293,10 @@ impl Gen {
             12 => {
                 let a = self.point();
                 let b = self.point();
-                self.line(indent, &format!("MOVE CIRCLE {a}, {b} WITH SPEED := 100.0, C_CP := 2.0;"));
+                self.line(
+                    indent,
+                    &format!("MOVE CIRCLE {a}, {b} WITH SPEED := 100.0, C_CP := 2.0;"),
+                );
             }
             _ => {
                 self.line(indent, "REPEAT");
@@ -315,8 +332,12 @@ impl Gen {
         }
         let funcs = self.funcs.clone();
         for f in &funcs {
-            self.line(1, &format!("total_mass := total_mass + {f}(total_mass, 1);"));
+            self.line(
+                1,
+                &format!("total_mass := total_mass + {f}(total_mass, 1);"),
+            );
         }
+        self.line(1, "total_mass := total_mass + right_tray.mass;");
         self.line(1, "IF total_mass > 1000.0 THEN");
         self.line(2, "errors := errors + MAX_RETRIES;");
         self.line(1, "ENDIF;");
@@ -342,7 +363,10 @@ fn datalist(seed: u64) -> String {
     }
     for i in 1..=3 {
         let x = 450 + 40 * i;
-        let _ = writeln!(s, "    POSE : frame_{i} := (({x}.0, -150.0, 300.0), ORIZYX(0.0, 0.0, 180.0));");
+        let _ = writeln!(
+            s,
+            "    POSE : frame_{i} := (({x}.0, -150.0, 300.0), ORIZYX(0.0, 0.0, 180.0));"
+        );
     }
     s.push_str("ENDDATALIST\n");
     s
@@ -350,9 +374,14 @@ fn datalist(seed: u64) -> String {
 
 /// The specification: a KR 5 with every generated signal mapped to a RAPID-style name.
 fn spec() -> String {
-    let mut s = String::from("robot = \"kr5\"\n\n[axes]\nmain = 6\nadd = 0\n\n[defaults]\nR_SPEED = 200.0\nR_ACC = 1500.0\n");
+    let mut s = String::from(
+        "robot = \"kr5\"\n\n[axes]\nmain = 6\nadd = 0\n\n[defaults]\nR_SPEED = 200.0\nR_ACC = 1500.0\n",
+    );
     for i in 1..=SIGNALS {
-        let _ = write!(s, "\n[[inputs]]\nport = {i}\nsignal = \"di_sensor_{i}\"\nkind = \"digital\"\n");
+        let _ = write!(
+            s,
+            "\n[[inputs]]\nport = {i}\nsignal = \"di_sensor_{i}\"\nkind = \"digital\"\n"
+        );
     }
     let _ = write!(
         s,
@@ -360,7 +389,10 @@ fn spec() -> String {
         SIGNALS + 1
     );
     for i in 1..=SIGNALS {
-        let _ = write!(s, "\n[[outputs]]\nport = {i}\nsignal = \"do_valve_{i}\"\nkind = \"digital\"\n");
+        let _ = write!(
+            s,
+            "\n[[outputs]]\nport = {i}\nsignal = \"do_valve_{i}\"\nkind = \"digital\"\n"
+        );
     }
     s
 }

@@ -4,8 +4,8 @@
 //! Page examples are fenced blocks after `## Example`. The first block is the tested
 //! input; its tag says what it is: `irl` (a program), `irl-datalist` (a data list checked
 //! with an empty program), `spec` (a system specification checked with an empty program).
-//! Further `irl-datalist` / `spec` blocks are companions of an `irl` example. Pages of
-//! other kinds (`ir`, `robot`, `objects`, `table`) belong to other crates' tests. Because
+//! Further `irl-datalist` / `spec` blocks are companions of an `irl` example. Pages outside
+//! the front-end ranges (E0xxx, W0xxx, E30xx) belong to other crates' tests. Because
 //! a page must be UTF-8, `\xHH` in an example stands for the byte 0xHH (used by the pages
 //! about invalid bytes).
 
@@ -70,7 +70,10 @@ fn unescape(text: &str) -> Vec<u8> {
     let mut out = Vec::with_capacity(b.len());
     let mut i = 0;
     while i < b.len() {
-        let hex = b.get(i + 2..i + 4).and_then(|h| std::str::from_utf8(h).ok()).and_then(|h| u8::from_str_radix(h, 16).ok());
+        let hex = b
+            .get(i + 2..i + 4)
+            .and_then(|h| std::str::from_utf8(h).ok())
+            .and_then(|h| u8::from_str_radix(h, 16).ok());
         match (b.get(i), b.get(i + 1), hex) {
             (Some(b'\\'), Some(b'x'), Some(v)) => {
                 out.push(v);
@@ -86,26 +89,56 @@ fn unescape(text: &str) -> Vec<u8> {
     out
 }
 
-/// The codes the example of `page` raises, or `None` when the page is not a front-end page.
-fn codes_raised(page: &str) -> Option<Result<Vec<String>, String>> {
+/// Front-end codes: syntax, sema and driver (`E0xxx`, `W0xxx`) and system specification
+/// files (`E30xx`). Pages of other ranges belong to other crates' tests.
+fn is_front_end(code: &str) -> bool {
+    code.starts_with("E0") || code.starts_with("W0") || code.starts_with("E30")
+}
+
+/// The codes the example of `page` raises.
+fn codes_raised(page: &str) -> Result<Vec<String>, String> {
     let blocks = example_blocks(page);
     let Some((tag, first)) = blocks.first() else {
-        return Some(Err("no fenced example after `## Example`".into()));
+        return Err("no fenced example after `## Example`".into());
     };
-    let companion = |want: &str| blocks.iter().skip(1).find(|(t, _)| t == want).map(|(_, b)| unescape(b));
+    let companion = |want: &str| {
+        blocks
+            .iter()
+            .skip(1)
+            .find(|(t, _)| t == want)
+            .map(|(_, b)| unescape(b))
+    };
     let (program, datalist, spec) = match tag.as_str() {
-        "irl" => (unescape(first), companion("irl-datalist"), companion("spec")),
-        "irl-datalist" => (EMPTY_PROGRAM.as_bytes().to_vec(), Some(unescape(first)), None),
-        "spec" => (EMPTY_PROGRAM.as_bytes().to_vec(), None, Some(unescape(first))),
-        "ir" | "robot" | "objects" | "table" => return None,
-        other => return Some(Err(format!("unknown example tag `{other}`"))),
+        "irl" => (
+            unescape(first),
+            companion("irl-datalist"),
+            companion("spec"),
+        ),
+        "irl-datalist" => (
+            EMPTY_PROGRAM.as_bytes().to_vec(),
+            Some(unescape(first)),
+            None,
+        ),
+        "spec" => (
+            EMPTY_PROGRAM.as_bytes().to_vec(),
+            None,
+            Some(unescape(first)),
+        ),
+        other => {
+            return Err(format!(
+                "example tag `{other}` is not a front-end input (irl, irl-datalist, spec)"
+            ));
+        }
     };
     let o = check_bytes(
         Input::new("example.irl", &program),
         datalist.as_deref().map(|b| Input::new("example.irld", b)),
         spec.as_deref().map(|b| Input::new("example.spec.toml", b)),
     );
-    Some(Ok(o.diagnostics.iter().map(|d| d.code.as_str().to_string()).collect()))
+    Ok(o.diagnostics
+        .iter()
+        .map(|d| d.code.as_str().to_string())
+        .collect())
 }
 
 #[test]
@@ -116,20 +149,32 @@ fn every_front_end_page_example_raises_its_code() {
     let mut tested = 0;
     for (code, text) in &pages {
         if !text.starts_with(&format!("# {code}: ")) {
-            failures.push(format!("{code}: the page must start with `# {code}: title`"));
+            failures.push(format!(
+                "{code}: the page must start with `# {code}: title`"
+            ));
+        }
+        if !is_front_end(code) {
+            continue;
         }
         match codes_raised(text) {
-            None => {}
-            Some(Err(e)) => failures.push(format!("{code}: {e}")),
-            Some(Ok(raised)) => {
+            Err(e) => failures.push(format!("{code}: {e}")),
+            Ok(raised) => {
                 tested += 1;
                 if !raised.contains(code) {
-                    failures.push(format!("{code}: the example raises [{}]", raised.join(", ")));
+                    failures.push(format!(
+                        "{code}: the example raises [{}]",
+                        raised.join(", ")
+                    ));
                 }
             }
         }
     }
-    assert!(failures.is_empty(), "{} page(s) fail:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} page(s) fail:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
     assert!(tested >= 19, "only {tested} front-end pages were tested");
 }
 
@@ -141,8 +186,14 @@ fn every_front_end_code_has_a_page() {
         .chain(irl_compiler::sema::codes::ALL)
         .chain(irl_compiler::driver::codes::ALL)
         .chain(irl_compiler::spec::codes::ALL);
-    let missing: Vec<&str> = defined.map(|c| c.as_str()).filter(|c| !have.iter().any(|h| h == c)).collect();
-    assert!(missing.is_empty(), "codes without a docs/errors page: {missing:?}");
+    let missing: Vec<&str> = defined
+        .map(|c| c.as_str())
+        .filter(|c| !have.iter().any(|h| h == c))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "codes without a docs/errors page: {missing:?}"
+    );
 }
 
 #[test]

@@ -28,7 +28,11 @@ struct Expectation {
 
 /// Parse `{ expect: E0123 line 4 [in spec|in datalist] }`.
 fn expectation(first_line: &str) -> Option<Expectation> {
-    let inner = first_line.trim().strip_prefix('{')?.strip_suffix('}')?.trim();
+    let inner = first_line
+        .trim()
+        .strip_prefix('{')?
+        .strip_suffix('}')?
+        .trim();
     let rest = inner.strip_prefix("expect:")?;
     let words: Vec<&str> = rest.split_whitespace().collect();
     let (code, line) = match words.as_slice() {
@@ -71,7 +75,9 @@ fn run(program: &Path) -> (CheckOutcome, String) {
 }
 
 fn file_name(p: &Path) -> String {
-    p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+    p.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }
 
 #[test]
@@ -81,13 +87,22 @@ fn every_error_case_raises_its_code_at_its_line() {
         .unwrap_or_default();
     paths.retain(|p| p.extension().is_some_and(|e| e == "irl"));
     paths.sort();
-    assert!(paths.len() >= 20, "the errors corpus is missing: {}", cases_dir().display());
+    assert!(
+        paths.len() >= 20,
+        "the errors corpus is missing: {}",
+        cases_dir().display()
+    );
     let mut failures = Vec::new();
     for path in &paths {
         let bytes = read(path).unwrap_or_default();
-        let first = String::from_utf8_lossy(bytes.split(|&b| b == b'\n').next().unwrap_or_default()).into_owned();
+        let first =
+            String::from_utf8_lossy(bytes.split(|&b| b == b'\n').next().unwrap_or_default())
+                .into_owned();
         let Some(expect) = expectation(&first) else {
-            failures.push(format!("{}: first line is not `{{ expect: CODE line N }}`: {first}", path.display()));
+            failures.push(format!(
+                "{}: first line is not `{{ expect: CODE line N }}`: {first}",
+                path.display()
+            ));
             continue;
         };
         let (outcome, _) = run(path);
@@ -100,7 +115,11 @@ fn every_error_case_raises_its_code_at_its_line() {
             d.code.as_str() == expect.code
                 && d.primary_span().is_some_and(|s| {
                     Some(s.file) == file
-                        && outcome.sources.get(s.file).map(|f| f.line_col(s.start as usize).line) == Some(expect.line)
+                        && outcome
+                            .sources
+                            .get(s.file)
+                            .map(|f| f.line_col(s.start as usize).line)
+                            == Some(expect.line)
                 })
         });
         if !hit {
@@ -109,15 +128,29 @@ fn every_error_case_raises_its_code_at_its_line() {
                 .iter()
                 .map(|d| {
                     let at = d.primary_span().and_then(|s| {
-                        outcome.sources.get(s.file).map(|f| format!("{}:{}", f.name(), f.line_col(s.start as usize).line))
+                        outcome
+                            .sources
+                            .get(s.file)
+                            .map(|f| format!("{}:{}", f.name(), f.line_col(s.start as usize).line))
                     });
                     format!("{} at {}", d.code, at.unwrap_or_default())
                 })
                 .collect();
-            failures.push(format!("{}: expected {:?}, got [{}]", path.display(), expect, got.join(", ")));
+            failures.push(format!(
+                "{}: expected {:?}, got [{}]",
+                path.display(),
+                expect,
+                got.join(", ")
+            ));
         }
     }
-    assert!(failures.is_empty(), "{} of {} cases failed:\n{}", failures.len(), paths.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        paths.len(),
+        failures.join("\n")
+    );
 }
 
 #[test]
@@ -128,7 +161,8 @@ fn every_error_case_is_snapshotted() {
     paths.retain(|p| p.extension().is_some_and(|e| e == "irl"));
     paths.sort();
     let mut settings = insta::Settings::clone_current();
-    settings.set_snapshot_path(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/errors"));
+    settings
+        .set_snapshot_path(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/errors"));
     settings.set_prepend_module_to_snapshot(false);
     settings.bind(|| {
         for path in &paths {

@@ -7,7 +7,12 @@ use irl_compiler::driver::check_source;
 fn generated_5000_line_program_checks_without_errors() {
     let (program, datalist, spec) = irl_tests::generator::program(5_000, 42);
     assert!(program.lines().count() >= 5_000);
-    let o = check_source("gen.irl", &program, Some(("gen.irld", &datalist)), Some(("gen.spec.toml", &spec)));
+    let o = check_source(
+        "gen.irl",
+        &program,
+        Some(("gen.irld", &datalist)),
+        Some(("gen.spec.toml", &spec)),
+    );
     let errors: Vec<String> = o
         .diagnostics
         .iter()
@@ -16,13 +21,26 @@ fn generated_5000_line_program_checks_without_errors() {
         .map(|d| irl_diagnostics::render::human(&o.sources, std::slice::from_ref(d), false))
         .collect();
     assert!(errors.is_empty(), "{}", errors.join("\n"));
+    // realistic means clean: no warnings either (unused variables, unreachable code …)
+    let warnings: Vec<&str> = o
+        .diagnostics
+        .iter()
+        .map(|d| d.message.as_str())
+        .take(5)
+        .collect();
+    assert!(warnings.is_empty(), "{warnings:?}");
 }
 
 #[test]
 fn other_seeds_and_sizes_check_too() {
     for (lines, seed) in [(50, 1), (300, 2), (1_000, 3)] {
         let (program, datalist, spec) = irl_tests::generator::program(lines, seed);
-        let o = check_source("gen.irl", &program, Some(("gen.irld", &datalist)), Some(("gen.spec.toml", &spec)));
+        let o = check_source(
+            "gen.irl",
+            &program,
+            Some(("gen.irld", &datalist)),
+            Some(("gen.spec.toml", &spec)),
+        );
         assert!(!o.has_errors(), "seed {seed}: {:?}", o.diagnostics.first());
     }
 }

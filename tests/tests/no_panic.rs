@@ -15,14 +15,23 @@ const LIMIT: Duration = Duration::from_secs(2);
 fn examples() -> Vec<(String, String, String)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
     let mut names: Vec<_> = std::fs::read_dir(&dir)
-        .map(|rd| rd.flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == "irl")).collect())
+        .map(|rd| {
+            rd.flatten()
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|e| e == "irl"))
+                .collect()
+        })
         .unwrap_or_default();
     names.sort();
     names
         .iter()
         .map(|p| {
             let read = |q: &Path| std::fs::read_to_string(q).unwrap_or_default();
-            (read(p), read(&p.with_extension("irld")), read(&p.with_extension("spec.toml")))
+            (
+                read(p),
+                read(&p.with_extension("irld")),
+                read(&p.with_extension("spec.toml")),
+            )
         })
         .collect()
 }
@@ -41,7 +50,9 @@ fn tokens(text: &str) -> Vec<String> {
     };
     for c in text.chars() {
         match out.last_mut() {
-            Some(last) if class(c) != 2 && last.chars().last().map(class) == Some(class(c)) => last.push(c),
+            Some(last) if class(c) != 2 && last.chars().last().map(class) == Some(class(c)) => {
+                last.push(c)
+            }
             _ => out.push(c.to_string()),
         }
     }
@@ -50,11 +61,66 @@ fn tokens(text: &str) -> Vec<String> {
 
 /// Words that make mutations interesting: keywords, operators, brackets, odd literals.
 const VOCABULARY: &[&str] = &[
-    "BEGIN", "END", "ENDIF", "IF", "THEN", "ELSE", "WHILE", "DO", "FOR", "TO", "CASE", "OF", "ENDCASE",
-    "PROCEDURE", "FUNCTION", "ENDFUNCTION", "RETURN", "GOTO", "MOVE", "LIN", "PTP", "CIRCLE", "WITH",
-    "RECORD", "ARRAY", "[", "]", "(", ")", ",", ";", ":", ":=", "..", "=", "*", "/", "{", "}", "(*",
-    "\"", "'", "99999999999999999999999", "1e999", "ROBTARGET", "ADD_JOINT", "VAR", "INPUT", "AT",
-    "0", "-", "NOT", "x", "R_SPEED", "\u{e4}", "\0", "[[inputs]]", "port", "= \"", "main = -1",
+    "BEGIN",
+    "END",
+    "ENDIF",
+    "IF",
+    "THEN",
+    "ELSE",
+    "WHILE",
+    "DO",
+    "FOR",
+    "TO",
+    "CASE",
+    "OF",
+    "ENDCASE",
+    "PROCEDURE",
+    "FUNCTION",
+    "ENDFUNCTION",
+    "RETURN",
+    "GOTO",
+    "MOVE",
+    "LIN",
+    "PTP",
+    "CIRCLE",
+    "WITH",
+    "RECORD",
+    "ARRAY",
+    "[",
+    "]",
+    "(",
+    ")",
+    ",",
+    ";",
+    ":",
+    ":=",
+    "..",
+    "=",
+    "*",
+    "/",
+    "{",
+    "}",
+    "(*",
+    "\"",
+    "'",
+    "99999999999999999999999",
+    "1e999",
+    "ROBTARGET",
+    "ADD_JOINT",
+    "VAR",
+    "INPUT",
+    "AT",
+    "0",
+    "-",
+    "NOT",
+    "x",
+    "R_SPEED",
+    "\u{e4}",
+    "\0",
+    "[[inputs]]",
+    "port",
+    "= \"",
+    "main = -1",
 ];
 
 #[derive(Debug, Clone)]
@@ -94,7 +160,11 @@ fn mutate(text: &str, mutations: &[Mutation]) -> String {
     toks.concat()
 }
 
-fn run_timed(program: &[u8], datalist: Option<&[u8]>, spec: Option<&[u8]>) -> Result<(), TestCaseError> {
+fn run_timed(
+    program: &[u8],
+    datalist: Option<&[u8]>,
+    spec: Option<&[u8]>,
+) -> Result<(), TestCaseError> {
     let start = Instant::now();
     let outcome = check_bytes(
         Input::new("fuzz.irl", program),

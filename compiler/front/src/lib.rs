@@ -11,4 +11,3 @@
 pub mod driver;
 pub mod sema;
 pub mod spec;
-

@@ -50,7 +50,11 @@ fn seed_program_without_data_list_reports_each_point_once_per_use() {
     let src = include_str!("../../../examples/p_a_p.irl");
     let r = run(src);
     let c = codes(&r);
-    let undeclared: Vec<usize> = c.iter().filter(|(k, _)| k == "E0100").map(|x| x.1).collect();
+    let undeclared: Vec<usize> = c
+        .iter()
+        .filter(|(k, _)| k == "E0100")
+        .map(|x| x.1)
+        .collect();
     assert_eq!(undeclared, vec![10, 11, 13, 14, 15, 17, 19]);
     // Besides the syntax warnings for the seed's `: =`, nothing else.
     assert!(c.iter().all(|(k, _)| k == "E0100" || k == "W0001"), "{c:?}");
@@ -58,28 +62,40 @@ fn seed_program_without_data_list_reports_each_point_once_per_use() {
 
 #[test]
 fn names_are_case_insensitive_and_reported_as_written() {
-    let r = run("PROGRAM t;\nVAR INT : Count := 0;\nBEGIN\n  COUNT := count + 1;\n  WRITELN(cOuNt);\n  x := 1;\nENDPROGRAM\n");
+    let r = run(
+        "PROGRAM t;\nVAR INT : Count := 0;\nBEGIN\n  COUNT := count + 1;\n  WRITELN(cOuNt);\n  x := 1;\nENDPROGRAM\n",
+    );
     assert_eq!(codes(&r), vec![("E0100".into(), 6)]);
     assert!(r.diags[0].message.contains("`x`"));
 }
 
 #[test]
 fn undeclared_name_suggests_the_closest() {
-    let r = run("PROGRAM t;\nVAR INT : counter := 0;\nBEGIN\n  counter := countr + 1;\nENDPROGRAM\n");
+    let r =
+        run("PROGRAM t;\nVAR INT : counter := 0;\nBEGIN\n  counter := countr + 1;\nENDPROGRAM\n");
     assert_eq!(codes(&r), vec![("E0100".into(), 4), ("W0101".into(), 2)]);
     let d = &r.diags[1];
     assert!(d.help.as_deref().unwrap_or("").contains("counter"), "{d:?}");
-    assert_eq!(d.fix.as_ref().map(|f| f.replacement.as_str()), Some("counter"));
+    assert_eq!(
+        d.fix.as_ref().map(|f| f.replacement.as_str()),
+        Some("counter")
+    );
 }
 
 #[test]
 fn duplicate_declaration_has_secondary_at_first() {
-    let r = run("PROGRAM t;\nVAR INT : a;\n    REAL : A;\nBEGIN\n  a := 1;\n  WRITELN(a);\nENDPROGRAM\n");
+    let r = run(
+        "PROGRAM t;\nVAR INT : a;\n    REAL : A;\nBEGIN\n  a := 1;\n  WRITELN(a);\nENDPROGRAM\n",
+    );
     assert_eq!(codes(&r), vec![("E0101".into(), 3)]);
     let d = &r.diags[0];
     assert_eq!(d.labels.len(), 2);
     assert!(!d.labels[1].primary);
-    let line = r.map.file(d.labels[1].span.file).line_col(d.labels[1].span.start as usize).line;
+    let line = r
+        .map
+        .file(d.labels[1].span.file)
+        .line_col(d.labels[1].span.start as usize)
+        .line;
     assert_eq!(line, 2);
 }
 
@@ -152,7 +168,11 @@ ENDPROGRAM
     let r = run(src);
     assert_eq!(
         codes(&r),
-        vec![("E0104".into(), 8), ("E0104".into(), 9), ("E0104".into(), 10)]
+        vec![
+            ("E0104".into(), 8),
+            ("E0104".into(), 9),
+            ("E0104".into(), 10)
+        ]
     );
     // The widening of `r := i` is explicit in the side table.
     let body = &r.program.body;
@@ -180,7 +200,10 @@ BEGIN
   WRITELN(b + b);
 ENDPROGRAM
 ";
-    assert_codes(src, &[("E0113", 7), ("E0113", 8), ("E0113", 9), ("E0113", 11)]);
+    assert_codes(
+        src,
+        &[("E0113", 7), ("E0113", 8), ("E0113", 9), ("E0113", 11)],
+    );
 }
 
 #[test]
@@ -224,7 +247,10 @@ BEGIN
   WRITELN(z, rt);
 ENDPROGRAM
 ";
-    assert_codes(src, &[("E0114", 7), ("E0115", 8), ("E0116", 12), ("E0104", 13)]);
+    assert_codes(
+        src,
+        &[("E0114", 7), ("E0115", 8), ("E0116", 12), ("E0104", 13)],
+    );
 }
 
 #[test]
@@ -275,13 +301,27 @@ ENDPROGRAM
     // Both rows of `m` have 2 values instead of 3: one diagnostic each.
     assert_eq!(
         codes(&r),
-        vec![("E0141".into(), 13), ("E0141".into(), 14), ("E0141".into(), 14)]
+        vec![
+            ("E0141".into(), 13),
+            ("E0141".into(), 14),
+            ("E0141".into(), 14)
+        ]
     );
     // The ROBTARGET constructor resolved and its ADD_JOINT broadcast is explicit.
-    let infos: Vec<_> = r.checked.exprs.iter().filter(|i| i.resolution == Resolution::Constructor(TypeId::ROBTARGET)).collect();
+    let infos: Vec<_> = r
+        .checked
+        .exprs
+        .iter()
+        .filter(|i| i.resolution == Resolution::Constructor(TypeId::ROBTARGET))
+        .collect();
     assert_eq!(infos.len(), 1);
     assert_eq!(infos[0].form, Some(AggregateForm::Fields));
-    assert!(r.checked.exprs.iter().any(|i| i.coercion == Coercion::ScalarToAddJoint));
+    assert!(
+        r.checked
+            .exprs
+            .iter()
+            .any(|i| i.coercion == Coercion::ScalarToAddJoint)
+    );
 }
 
 #[test]
@@ -309,15 +349,42 @@ ENDPROGRAM
     assert_eq!(codes(&r), vec![("E0105".into(), 7)]);
     assert_eq!(r.diags[0].labels.len(), 2, "secondary at the constant");
     let n = r.checked.symbols.iter().find(|s| s.name == "N").expect("N");
-    assert!(matches!(n.kind, SymbolKind::Constant { value: Some(Value::Int(10)), .. }));
-    let y = r.checked.symbols.iter().find(|s| s.name == "PITCH_Y").expect("PITCH_Y");
-    assert!(matches!(y.kind, SymbolKind::Constant { value: Some(Value::Real(v)), .. } if (v - 191.0).abs() < 1e-12));
-    let home = r.checked.symbols.iter().find(|s| s.name == "HOME").expect("HOME");
-    let SymbolKind::Constant { value: Some(Value::Record(f)), .. } = &home.kind else {
+    assert!(matches!(
+        n.kind,
+        SymbolKind::Constant {
+            value: Some(Value::Int(10)),
+            ..
+        }
+    ));
+    let y = r
+        .checked
+        .symbols
+        .iter()
+        .find(|s| s.name == "PITCH_Y")
+        .expect("PITCH_Y");
+    assert!(
+        matches!(y.kind, SymbolKind::Constant { value: Some(Value::Real(v)), .. } if (v - 191.0).abs() < 1e-12)
+    );
+    let home = r
+        .checked
+        .symbols
+        .iter()
+        .find(|s| s.name == "HOME")
+        .expect("HOME");
+    let SymbolKind::Constant {
+        value: Some(Value::Record(f)),
+        ..
+    } = &home.kind
+    else {
         panic!("{home:?}");
     };
-    assert_eq!(f[0], Value::Record(vec![Value::Real(0.0), Value::Real(0.0), Value::Real(800.0)]));
-    let Value::Orientation(q) = f[1] else { panic!("{f:?}") };
+    assert_eq!(
+        f[0],
+        Value::Record(vec![Value::Real(0.0), Value::Real(0.0), Value::Real(800.0)])
+    );
+    let Value::Orientation(q) = f[1] else {
+        panic!("{f:?}")
+    };
     // Ry(90): w = cos 45°, y = sin 45°.
     assert!((q[0] - q[2]).abs() < 1e-12 && q[1].abs() < 1e-12 && q[3].abs() < 1e-12);
 }
@@ -337,7 +404,13 @@ ENDPROGRAM
     // `arr` is never assigned: its read warns too.
     assert_codes(
         src,
-        &[("E0111", 3), ("E0143", 4), ("E0111", 5), ("E0112", 6), ("W0103", 8)],
+        &[
+            ("E0111", 3),
+            ("E0143", 4),
+            ("E0111", 5),
+            ("E0112", 6),
+            ("W0103", 8),
+        ],
     );
 }
 
@@ -397,9 +470,18 @@ ENDPROGRAM
     let r = run(src);
     assert_eq!(
         codes(&r),
-        vec![("E0104".into(), 18), ("E0106".into(), 16), ("E0106".into(), 17)]
+        vec![
+            ("E0104".into(), 18),
+            ("E0106".into(), 16),
+            ("E0106".into(), 17)
+        ]
     );
-    assert!(r.checked.exprs.iter().any(|i| i.coercion == Coercion::ScalarToAxes));
+    assert!(
+        r.checked
+            .exprs
+            .iter()
+            .any(|i| i.coercion == Coercion::ScalarToAxes)
+    );
 }
 
 #[test]
@@ -480,7 +562,13 @@ ENDPROGRAM
 ";
     assert_codes(
         src,
-        &[("E0121", 6), ("E0121", 14), ("E0122", 20), ("E0122", 24), ("E0122", 29)],
+        &[
+            ("E0121", 6),
+            ("E0121", 14),
+            ("E0122", 20),
+            ("E0122", 24),
+            ("E0122", 29),
+        ],
     );
 }
 
@@ -540,7 +628,13 @@ ENDPROGRAM
 ";
     assert_codes(
         src,
-        &[("E0126", 10), ("E0104", 11), ("E0126", 14), ("E0125", 15), ("E0112", 16)],
+        &[
+            ("E0126", 10),
+            ("E0104", 11),
+            ("E0126", 14),
+            ("E0125", 15),
+            ("E0112", 16),
+        ],
     );
 }
 
@@ -571,7 +665,13 @@ ENDPROGRAM
 ";
     assert_codes(
         src,
-        &[("E0127", 5), ("E0129", 18), ("W0102", 19), ("E0127", 19), ("E0128", 20)],
+        &[
+            ("E0127", 5),
+            ("E0129", 18),
+            ("W0102", 19),
+            ("E0127", 19),
+            ("E0128", 20),
+        ],
     );
 }
 
@@ -616,8 +716,15 @@ ENDPROGRAM
             ("E0131".into(), 24),
         ]
     );
-    let joint = r.diags.iter().find(|d| d.code.as_str() == "E0130").expect("E0130");
-    assert_eq!(joint.help.as_deref(), Some("use MOVE PTP for a JOINT target"));
+    let joint = r
+        .diags
+        .iter()
+        .find(|d| d.code.as_str() == "E0130")
+        .expect("E0130");
+    assert_eq!(
+        joint.help.as_deref(),
+        Some("use MOVE PTP for a JOINT target")
+    );
 }
 
 #[test]
@@ -649,8 +756,15 @@ ENDPROGRAM
             ("E0134".into(), 10),
         ]
     );
-    let unknown = r.diags.iter().find(|d| d.code.as_str() == "E0132").expect("E0132");
-    assert_eq!(unknown.fix.as_ref().map(|f| f.replacement.as_str()), Some("SPEED"));
+    let unknown = r
+        .diags
+        .iter()
+        .find(|d| d.code.as_str() == "E0132")
+        .expect("E0132");
+    assert_eq!(
+        unknown.fix.as_ref().map(|f| f.replacement.as_str()),
+        Some("SPEED")
+    );
 }
 
 #[test]
@@ -678,7 +792,13 @@ ENDPROGRAM
     // `line` is only assigned inside the WHILE: its last read may see no value.
     assert_codes(
         src,
-        &[("E0137", 14), ("E0104", 15), ("E0123", 16), ("E0120", 17), ("W0103", 18)],
+        &[
+            ("E0137", 14),
+            ("E0104", 15),
+            ("E0123", 16),
+            ("E0120", 17),
+            ("W0103", 18),
+        ],
     );
 }
 
@@ -751,7 +871,10 @@ ENDPROGRAM
 ";
     let r = run(src);
     let c = codes(&r);
-    assert!(c.iter().any(|(k, l)| k.starts_with("E00") && *l == 7), "{c:?}");
+    assert!(
+        c.iter().any(|(k, l)| k.starts_with("E00") && *l == 7),
+        "{c:?}"
+    );
     assert!(c.contains(&("E0104".into(), 5)), "{c:?}");
     assert!(c.contains(&("E0104".into(), 9)), "{c:?}");
     assert!(c.contains(&("E0100".into(), 10)), "{c:?}");
@@ -806,10 +929,26 @@ ENDDATALIST
         ("E0111".into(), "test.irld".into(), 5),
         ("E0141".into(), "test.irld".into(), 3),
     ];
-    assert_eq!(got, want, "{}", irl_diagnostics::render::human(&r.map, &r.diags, false));
+    assert_eq!(
+        got,
+        want,
+        "{}",
+        irl_diagnostics::render::human(&r.map, &r.diags, false)
+    );
     // p3 := p1 folds to p1's value.
-    let p3 = r.checked.symbols.iter().find(|s| s.name == "p3").expect("p3");
-    assert!(matches!(p3.kind, SymbolKind::DataItem { value: Some(Value::Record(_)), .. }));
+    let p3 = r
+        .checked
+        .symbols
+        .iter()
+        .find(|s| s.name == "p3")
+        .expect("p3");
+    assert!(matches!(
+        p3.kind,
+        SymbolKind::DataItem {
+            value: Some(Value::Record(_)),
+            ..
+        }
+    ));
 }
 
 #[test]
@@ -838,8 +977,16 @@ ENDPROGRAM
     let r = run(src);
     assert!(codes(&r).is_empty(), "{:?}", codes(&r));
     let spans: Vec<_> = r.checked.names.values().copied().collect();
-    assert!(spans.iter().any(|n| matches!(n, NameRef::Call(irl_compiler::sema::Callee::Routine(_)))));
-    assert!(spans.iter().any(|n| matches!(n, NameRef::Call(irl_compiler::sema::Callee::Builtin(_)))));
+    assert!(
+        spans
+            .iter()
+            .any(|n| matches!(n, NameRef::Call(irl_compiler::sema::Callee::Routine(_))))
+    );
+    assert!(
+        spans
+            .iter()
+            .any(|n| matches!(n, NameRef::Call(irl_compiler::sema::Callee::Builtin(_))))
+    );
     assert_eq!(r.checked.labels.len(), 1);
     // label, FOR variable, GOTO, 2 calls
     assert_eq!(r.checked.names.len(), 5);

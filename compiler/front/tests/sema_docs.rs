@@ -15,7 +15,9 @@ fn in_sema_range(code: &str) -> bool {
     let b = code.as_bytes();
     code.len() == 5
         && matches!(b.first(), Some(b'E' | b'W'))
-        && code[1..].parse::<u32>().is_ok_and(|n| (100..=499).contains(&n))
+        && code[1..]
+            .parse::<u32>()
+            .is_ok_and(|n| (100..=499).contains(&n))
 }
 
 /// The tag and text of the first fenced block after `## Example`.
@@ -34,7 +36,10 @@ fn every_code_has_a_page() {
         let path = docs_dir().join(format!("{code}.md"));
         let page = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("{} missing: {e}", path.display()));
-        assert!(page.starts_with(&format!("# {code}: ")), "{code}: bad title");
+        assert!(
+            page.starts_with(&format!("# {code}: ")),
+            "{code}: bad title"
+        );
         assert!(page.contains("## Fix"), "{code}: no Fix section");
     }
 }
@@ -45,7 +50,9 @@ fn every_page_in_range_has_an_example_raising_its_code() {
     let entries = std::fs::read_dir(docs_dir()).expect("docs/errors exists");
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        let Some(code) = name.strip_suffix(".md") else { continue };
+        let Some(code) = name.strip_suffix(".md") else {
+            continue;
+        };
         if !in_sema_range(code) {
             continue;
         }
@@ -78,7 +85,10 @@ fn every_page_in_range_has_an_example_raising_its_code() {
 fn error_case_files_raise_their_expected_code_at_their_line() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/cases/errors");
     let mut seen = std::collections::BTreeSet::new();
-    for entry in std::fs::read_dir(&dir).expect("tests/cases/errors exists").flatten() {
+    for entry in std::fs::read_dir(&dir)
+        .expect("tests/cases/errors exists")
+        .flatten()
+    {
         let name = entry.file_name().to_string_lossy().into_owned();
         let Some(num) = name
             .strip_prefix('e')

@@ -92,7 +92,8 @@ fn check(file: PathBuf, options: CheckOptions, format: MessageFormat) -> u8 {
     }
     match format {
         MessageFormat::Human => {
-            let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+            let color = std::io::stderr().is_terminal()
+                && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
             let text = render::human(&outcome.sources, &outcome.diagnostics, color);
             let _ = stderr.write_all(text.as_bytes());
             if outcome.io_errors.is_empty() {
@@ -106,7 +107,8 @@ fn check(file: PathBuf, options: CheckOptions, format: MessageFormat) -> u8 {
         }
         MessageFormat::Json => {
             let mut stdout = std::io::stdout().lock();
-            let _ = stdout.write_all(render::json_lines(&outcome.sources, &outcome.diagnostics).as_bytes());
+            let _ = stdout
+                .write_all(render::json_lines(&outcome.sources, &outcome.diagnostics).as_bytes());
             let _ = stdout.flush();
         }
     }
@@ -128,9 +130,13 @@ fn explain(code: &str) -> u8 {
         None => {
             let well_formed = irl_diagnostics::Code::is_well_formed(&wanted);
             if well_formed {
-                eprintln!("error: no documentation page for `{wanted}`: it is not a code irlc knows");
+                eprintln!(
+                    "error: no documentation page for `{wanted}`: it is not a code irlc knows"
+                );
             } else {
-                eprintln!("error: `{code}` is not a diagnostic code: codes look like `E0001` or `W0501`");
+                eprintln!(
+                    "error: `{code}` is not a diagnostic code: codes look like `E0001` or `W0501`"
+                );
             }
             2
         }

@@ -67,7 +67,11 @@ fn every_example_checks_with_exit_0_and_no_warnings() {
         assert_eq!(code(&o), 0, "{name}: {}", stderr(&o));
         // p_a_p.irl is the seed's program verbatim: its `: =` draws W0001 by design.
         if name != "p_a_p.irl" {
-            assert!(stderr(&o).contains("0 errors, 0 warnings"), "{name}: {}", stderr(&o));
+            assert!(
+                stderr(&o).contains("0 errors, 0 warnings"),
+                "{name}: {}",
+                stderr(&o)
+            );
         }
     }
 }
@@ -75,20 +79,31 @@ fn every_example_checks_with_exit_0_and_no_warnings() {
 #[test]
 fn errors_exit_1_with_rendered_diagnostics_and_summary() {
     let dir = tempdir();
-    let p = temp_file(&dir, "bad.irl", b"PROGRAM bad;\nBEGIN\n    x := 3 @ 4;\nENDPROGRAM\n");
+    let p = temp_file(
+        &dir,
+        "bad.irl",
+        b"PROGRAM bad;\nBEGIN\n    x := 3 @ 4;\nENDPROGRAM\n",
+    );
     let o = irlc(&["check", &p]);
     assert_eq!(code(&o), 1);
     let err = stderr(&o);
     assert!(err.contains("error[E0001]"), "{err}");
     assert!(err.contains("bad.irl:3:"), "{err}");
     assert!(err.contains("error"), "{err}");
-    assert!(!err.contains("\u{1b}["), "NO_COLOR must disable colour: {err}");
+    assert!(
+        !err.contains("\u{1b}["),
+        "NO_COLOR must disable colour: {err}"
+    );
 }
 
 #[test]
 fn json_lines_carry_every_field() {
     let dir = tempdir();
-    let p = temp_file(&dir, "bad.irl", b"PROGRAM bad;\nBEGIN\n    x := 3 @ 4;\nENDPROGRAM\n");
+    let p = temp_file(
+        &dir,
+        "bad.irl",
+        b"PROGRAM bad;\nBEGIN\n    x := 3 @ 4;\nENDPROGRAM\n",
+    );
     let o = irlc(&["check", &p, "--message-format", "json"]);
     assert_eq!(code(&o), 1);
     let out = stdout(&o);
@@ -101,9 +116,16 @@ fn json_lines_carry_every_field() {
     assert_eq!(v["line"], 3);
     assert_eq!(v["column"], 12);
     assert!(v["span"]["start"].as_u64().is_some() && v["span"]["end"].as_u64().is_some());
-    assert!(v["labels"].as_array().is_some_and(|l| !l.is_empty() && l.iter().any(|l| l["primary"] == true)));
+    assert!(
+        v["labels"]
+            .as_array()
+            .is_some_and(|l| !l.is_empty() && l.iter().any(|l| l["primary"] == true))
+    );
     for line in out.lines() {
-        assert!(serde_json::from_str::<serde_json::Value>(line).is_ok(), "not JSON: {line}");
+        assert!(
+            serde_json::from_str::<serde_json::Value>(line).is_ok(),
+            "not JSON: {line}"
+        );
     }
     // nothing but JSON on stdout; a clean program prints nothing
     let o = irlc(&["check", &example("hanoi.irl"), "--message-format", "json"]);
@@ -123,7 +145,12 @@ fn unreadable_inputs_exit_2() {
     assert!(stderr(&o).contains("directory"), "{}", stderr(&o));
     let o = irlc(&["check", &example("hanoi.irl"), "--spec", &missing]);
     assert_eq!(code(&o), 2);
-    let o = irlc(&["check", &example("hanoi.irl"), "--datalist", &dir.path().display().to_string()]);
+    let o = irlc(&[
+        "check",
+        &example("hanoi.irl"),
+        "--datalist",
+        &dir.path().display().to_string(),
+    ]);
     assert_eq!(code(&o), 2);
 }
 
@@ -131,10 +158,18 @@ fn unreadable_inputs_exit_2() {
 fn bad_bytes_exit_1_with_their_codes() {
     let dir = tempdir();
     let cases: [(&str, &[u8], &str); 4] = [
-        ("latin1.irl", b"PROGRAM p;\n{ sch\xf6n }\nBEGIN\nENDPROGRAM\n", "E0501"),
+        (
+            "latin1.irl",
+            b"PROGRAM p;\n{ sch\xf6n }\nBEGIN\nENDPROGRAM\n",
+            "E0501",
+        ),
         ("nul.irl", b"PROGRAM p;\0\nBEGIN\nENDPROGRAM\n", "E0502"),
         ("ctrl.irl", b"PROGRAM p;\x01\nBEGIN\nENDPROGRAM\n", "E0503"),
-        ("junk.irl", &[0x7f, b'E', b'L', b'F', 2, 1, 1, 0, 0xff, 0xfe, 0x00, 0x10], "E0503"),
+        (
+            "junk.irl",
+            &[0x7f, b'E', b'L', b'F', 2, 1, 1, 0, 0xff, 0xfe, 0x00, 0x10],
+            "E0503",
+        ),
     ];
     for (name, bytes, expected) in cases {
         let p = temp_file(&dir, name, bytes);
@@ -145,10 +180,18 @@ fn bad_bytes_exit_1_with_their_codes() {
         assert_eq!(code(&o), 1, "{name}");
     }
     // the invalid byte is labelled where it is: line 2, column 6
-    let p = temp_file(&dir, "latin1.irl", b"PROGRAM p;\n{ sch\xf6n }\nBEGIN\nENDPROGRAM\n");
+    let p = temp_file(
+        &dir,
+        "latin1.irl",
+        b"PROGRAM p;\n{ sch\xf6n }\nBEGIN\nENDPROGRAM\n",
+    );
     let o = irlc(&["check", &p, "--message-format", "json"]);
-    let v: serde_json::Value = serde_json::from_str(stdout(&o).lines().next().unwrap_or_default()).unwrap_or_default();
-    assert_eq!((v["line"].clone(), v["column"].clone()), (2.into(), 6.into()));
+    let v: serde_json::Value =
+        serde_json::from_str(stdout(&o).lines().next().unwrap_or_default()).unwrap_or_default();
+    assert_eq!(
+        (v["line"].clone(), v["column"].clone()),
+        (2.into(), 6.into())
+    );
 }
 
 #[test]
@@ -186,12 +229,19 @@ fn explain_prints_every_page_and_rejects_unknown_codes() {
     for code_name in &pages {
         let o = irlc(&["explain", code_name]);
         assert_eq!(code(&o), 0, "{code_name}: {}", stderr(&o));
-        let on_disk = std::fs::read_to_string(repo().join("docs/errors").join(format!("{code_name}.md"))).unwrap_or_default();
+        let on_disk =
+            std::fs::read_to_string(repo().join("docs/errors").join(format!("{code_name}.md")))
+                .unwrap_or_default();
         assert_eq!(stdout(&o).trim_end(), on_disk.trim_end(), "{code_name}");
     }
     // lower case works, from another directory too
-    let o = Command::new(env!("CARGO_BIN_EXE_irlc")).args(["explain", "e3001"]).current_dir(std::env::temp_dir()).output();
-    assert!(o.is_ok_and(|o| o.status.success() && String::from_utf8_lossy(&o.stdout).starts_with("# E3001")));
+    let o = Command::new(env!("CARGO_BIN_EXE_irlc"))
+        .args(["explain", "e3001"])
+        .current_dir(std::env::temp_dir())
+        .output();
+    assert!(o.is_ok_and(
+        |o| o.status.success() && String::from_utf8_lossy(&o.stdout).starts_with("# E3001")
+    ));
     for unknown in ["E9999", "nonsense", "", "E30011"] {
         let o = irlc(&["explain", unknown]);
         assert_eq!(code(&o), 2, "{unknown}");
@@ -201,7 +251,13 @@ fn explain_prints_every_page_and_rejects_unknown_codes() {
 
 #[test]
 fn help_of_every_command() {
-    for args in [&["--help"][..], &["check", "--help"], &["explain", "--help"], &["help"], &["help", "check"]] {
+    for args in [
+        &["--help"][..],
+        &["check", "--help"],
+        &["explain", "--help"],
+        &["help"],
+        &["help", "check"],
+    ] {
         let o = irlc(args);
         assert_eq!(code(&o), 0, "{args:?}: {}", stderr(&o));
         assert!(stdout(&o).contains("Usage"), "{args:?}");

@@ -73,7 +73,10 @@ fn check_one(
                     m.kind.as_str()
                 ),
             )
-            .with_primary(port_expr.span, format!("{word} {port} is `{}` ({})", m.signal, m.kind.as_str()))
+            .with_primary(
+                port_expr.span,
+                format!("{word} {port} is `{}` ({})", m.signal, m.kind.as_str()),
+            )
             .with_secondary(item.name.span, "declared here")
             .with_note("BOOL signals are digital, INT signals groups, REAL signals analog")
             .with_help("change the signal's type or the port's `kind` in the specification"),
@@ -82,14 +85,19 @@ fn check_one(
         None if !list.is_empty() => out.push(
             Diagnostic::warning(
                 codes::UNMAPPED_PORT,
-                format!("{word} port {port} of `{}` is not in the specification's I/O map", item.name.name),
+                format!(
+                    "{word} port {port} of `{}` is not in the specification's I/O map",
+                    item.name.name
+                ),
             )
             .with_primary(port_expr.span, "no controller signal for this port")
             .with_note(format!(
                 "it gets the default name `{}`, which the controller may not have",
                 spec.signal_name(dir, port, kind)
             ))
-            .with_help(format!("add an `[[{word}s]]` entry with `port = {port}` to the specification")),
+            .with_help(format!(
+                "add an `[[{word}s]]` entry with `port = {port}` to the specification"
+            )),
         ),
         None => {}
     }

@@ -105,9 +105,23 @@ impl<'a> Input<'a> {
 /// Check the program at `path` with its companion files.
 pub fn check_file(path: &Path, options: &CheckOptions) -> CheckOutcome {
     let mut io_errors = Vec::new();
-    let program = read::read_bytes(path, FileRole::Program).map_err(|e| io_errors.push(e)).ok();
-    let datalist = companion(path, options.datalist.as_deref(), "irld", FileRole::DataList, &mut io_errors);
-    let spec = companion(path, options.spec.as_deref(), "spec.toml", FileRole::Spec, &mut io_errors);
+    let program = read::read_bytes(path, FileRole::Program)
+        .map_err(|e| io_errors.push(e))
+        .ok();
+    let datalist = companion(
+        path,
+        options.datalist.as_deref(),
+        "irld",
+        FileRole::DataList,
+        &mut io_errors,
+    );
+    let spec = companion(
+        path,
+        options.spec.as_deref(),
+        "spec.toml",
+        FileRole::Spec,
+        &mut io_errors,
+    );
     let program_name = path.display().to_string();
     let names = |c: &Option<(PathBuf, Vec<u8>)>| c.as_ref().map(|(p, _)| p.display().to_string());
     let (dl_name, spec_name) = (names(&datalist), names(&spec));
@@ -126,7 +140,11 @@ pub fn check_file(path: &Path, options: &CheckOptions) -> CheckOutcome {
 }
 
 /// Check a program held in memory, with optional data list and specification.
-pub fn check_bytes(program: Input<'_>, datalist: Option<Input<'_>>, spec: Option<Input<'_>>) -> CheckOutcome {
+pub fn check_bytes(
+    program: Input<'_>,
+    datalist: Option<Input<'_>>,
+    spec: Option<Input<'_>>,
+) -> CheckOutcome {
     run(Some(program), datalist, spec)
 }
 
@@ -170,7 +188,11 @@ fn companion(
     }
 }
 
-fn run(program: Option<Input<'_>>, datalist: Option<Input<'_>>, spec: Option<Input<'_>>) -> CheckOutcome {
+fn run(
+    program: Option<Input<'_>>,
+    datalist: Option<Input<'_>>,
+    spec: Option<Input<'_>>,
+) -> CheckOutcome {
     let mut sources = SourceMap::new();
     let mut diagnostics = Vec::new();
     let mut files = InputFiles::default();
@@ -257,14 +279,26 @@ mod tests {
 
     #[test]
     fn spec_errors_are_reported_and_default_is_used() {
-        let o = check_source("p.irl", "PROGRAM p; BEGIN ENDPROGRAM", None, Some(("p.spec.toml", "[axes]\nmain = 99\n")));
-        assert!(o.diagnostics.iter().any(|d| d.code == spec::codes::AXIS_COUNT_RANGE));
+        let o = check_source(
+            "p.irl",
+            "PROGRAM p; BEGIN ENDPROGRAM",
+            None,
+            Some(("p.spec.toml", "[axes]\nmain = 99\n")),
+        );
+        assert!(
+            o.diagnostics
+                .iter()
+                .any(|d| d.code == spec::codes::AXIS_COUNT_RANGE)
+        );
         assert_eq!(o.spec.main_axes, 6);
     }
 
     #[test]
     fn missing_program_file_is_an_io_error() {
-        let o = check_file(Path::new("/nonexistent/dir/p.irl"), &CheckOptions::default());
+        let o = check_file(
+            Path::new("/nonexistent/dir/p.irl"),
+            &CheckOptions::default(),
+        );
         assert_eq!(o.exit_code(), 2);
         assert!(o.program.is_none());
         let explicit = CheckOptions {

@@ -102,16 +102,15 @@ pub fn decode(map: &mut SourceMap, name: &str, bytes: &[u8]) -> (FileId, Option<
             let id = map.add(name, text);
             let len = e.error_len().unwrap_or(1);
             let byte = bytes.get(at).copied().unwrap_or(0);
-            let d = Diagnostic::error(
-                codes::INVALID_UTF8,
-                format!("{name} is not valid UTF-8"),
-            )
-            .with_primary(
-                Span::new(id, at, at + len),
-                format!("byte 0x{byte:02X} at offset {at} does not start a UTF-8 character"),
-            )
-            .with_note("IRL files are read as UTF-8; Latin-1 or Windows-1252 files must be converted")
-            .with_help("re-save the file as UTF-8 (for example `iconv -f latin1 -t utf-8`)");
+            let d = Diagnostic::error(codes::INVALID_UTF8, format!("{name} is not valid UTF-8"))
+                .with_primary(
+                    Span::new(id, at, at + len),
+                    format!("byte 0x{byte:02X} at offset {at} does not start a UTF-8 character"),
+                )
+                .with_note(
+                    "IRL files are read as UTF-8; Latin-1 or Windows-1252 files must be converted",
+                )
+                .with_help("re-save the file as UTF-8 (for example `iconv -f latin1 -t utf-8`)");
             (id, Some(d))
         }
         (None, None) => {

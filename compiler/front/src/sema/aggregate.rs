@@ -6,11 +6,11 @@
 //! (n numbers, ADD_JOINT) a JOINT; a tuple of motion targets a path. Under `MOVE PTP`
 //! (the `joint_hint`), n numbers make a JOINT.
 
+use super::AggregateForm;
 use super::checker::Checker;
 use super::codes;
 use super::expr::strip_parens;
 use super::types::{Coercion, TypeId, TypeKind};
-use super::AggregateForm;
 use irl_diagnostics::Diagnostic;
 use irl_syntax::ast::{Expr, ExprKind};
 
@@ -42,8 +42,7 @@ impl Checker {
                 if t == TypeId::JOINT && self.try_flat_joint(e, elems) {
                     return t;
                 }
-                if t == TypeId::ADD_JOINT && constructor && elems.len() == 1 && fields.len() != 1
-                {
+                if t == TypeId::ADD_JOINT && constructor && elems.len() == 1 && fields.len() != 1 {
                     self.set_form(e, AggregateForm::Broadcast);
                     if let Some(x) = elems.first() {
                         self.expect(x, TypeId::REAL, "an ADD_JOINT value");
@@ -70,8 +69,7 @@ impl Checker {
                 }
                 self.set_form(e, AggregateForm::Fields);
                 for (x, f) in elems.iter().zip(&fields) {
-                    let what = format!("field `{}`", f.name);
-                    self.expect(x, f.ty, &what);
+                    self.expect_lazy(x, f.ty, || format!("field `{}`", f.name));
                 }
                 t
             }

@@ -442,10 +442,9 @@ impl MotionParam {
     /// The allowed range of a literal value (None for the frames).
     pub fn range(self) -> Option<Range> {
         match self {
-            MotionParam::Speed
-            | MotionParam::SpeedOri
-            | MotionParam::Acc
-            | MotionParam::Time => Some(Range::Positive),
+            MotionParam::Speed | MotionParam::SpeedOri | MotionParam::Acc | MotionParam::Time => {
+                Some(Range::Positive)
+            }
             MotionParam::SpeedPtp | MotionParam::AccPtp => Some(Range::Percent),
             MotionParam::CPtp => Some(Range::PercentOrZero),
             MotionParam::CCp => Some(Range::NonNegative),

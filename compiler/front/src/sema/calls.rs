@@ -13,6 +13,9 @@ use super::{Callee, NameRef, Resolution};
 use irl_diagnostics::{Diagnostic, Span};
 use irl_syntax::ast::{Expr, ExprKind, Ident, RoutineKind};
 
+/// A routine's kind, result type and (type, by-reference) of each parameter.
+type RoutineShape = (RoutineKind, TypeId, Vec<(TypeId, bool)>);
+
 /// What a callee name denotes.
 enum Target {
     Routine(SymbolId),
@@ -31,9 +34,7 @@ impl Checker {
                 Some((_, span)) => {
                     let s = self.symbol(id);
                     let what = s.map_or("name", |s| s.describe());
-                    let indexable = s.is_some_and(|s| {
-                        self.types.element(s.value_type()).is_some()
-                    });
+                    let indexable = s.is_some_and(|s| self.types.element(s.value_type()).is_some());
                     Target::NotCallable(Some(span), what, indexable)
                 }
                 None => Target::Unknown,
@@ -62,7 +63,7 @@ impl Checker {
         self.report(d);
     }
 
-    fn routine_info(&self, id: SymbolId) -> Option<(RoutineKind, TypeId, Vec<(TypeId, bool)>)> {
+    fn routine_info(&self, id: SymbolId) -> Option<RoutineShape> {
         let SymbolKind::Routine(rid) = self.symbol(id)?.kind else {
             return None;
         };
@@ -146,7 +147,8 @@ impl Checker {
                 if let Some(r) = self.reads.get_mut(id.index()) {
                     *r += 1;
                 }
-                self.names.insert(name.span, NameRef::Call(Callee::Routine(id)));
+                self.names
+                    .insert(name.span, NameRef::Call(Callee::Routine(id)));
                 let Some((kind, _, params)) = self.routine_info(id) else {
                     return;
                 };
@@ -156,7 +158,8 @@ impl Checker {
                 }
             }
             Target::Builtin(b) => {
-                self.names.insert(name.span, NameRef::Call(Callee::Builtin(b)));
+                self.names
+                    .insert(name.span, NameRef::Call(Callee::Builtin(b)));
                 self.builtin_args(b, name, args, span);
                 if !b.is_procedure() {
                     self.warn_discarded(name);
@@ -166,7 +169,10 @@ impl Checker {
                 self.report(
                     Diagnostic::error(
                         codes::NOT_CALLABLE,
-                        format!("`{}` is a type: a constructor is not a statement", name.name),
+                        format!(
+                            "`{}` is a type: a constructor is not a statement",
+                            name.name
+                        ),
                     )
                     .with_primary(name.span, "used as a statement"),
                 );
@@ -194,10 +200,20 @@ impl Checker {
         );
     }
 
-    fn report_arity(&mut self, name: &Ident, want: &str, got: usize, span: Span, decl: Option<Span>) {
+    fn report_arity(
+        &mut self,
+        name: &Ident,
+        want: &str,
+        got: usize,
+        span: Span,
+        decl: Option<Span>,
+    ) {
         let mut d = Diagnostic::error(
             codes::ARITY,
-            format!("`{}` takes {want} argument(s) but {got} were given", name.name),
+            format!(
+                "`{}` takes {want} argument(s) but {got} were given",
+                name.name
+            ),
         )
         .with_primary(span, format!("{got} argument(s)"));
         if let Some(decl) = decl {
@@ -224,7 +240,7 @@ impl Checker {
             if by_ref {
                 self.var_arg(a, ty);
             } else {
-                self.expect(a, ty, &format!("argument {}", i + 1));
+                self.expect_lazy(a, ty, || format!("argument {}", i + 1));
             }
         }
     }
@@ -240,10 +256,14 @@ impl Checker {
         self.report(
             Diagnostic::error(
                 codes::VAR_ARGUMENT,
-                format!("a VAR parameter of type {w} needs a variable of exactly that type, found {g}"),
+                format!(
+                    "a VAR parameter of type {w} needs a variable of exactly that type, found {g}"
+                ),
             )
             .with_primary(a.span, format!("this is {g}"))
-            .with_help("no conversion happens through VAR: declare the variable with the parameter's type"),
+            .with_help(
+                "no conversion happens through VAR: declare the variable with the parameter's type",
+            ),
         );
     }
 
@@ -264,7 +284,7 @@ impl Checker {
                     return ret;
                 }
                 for (i, (a, &p)) in args.iter().zip(ps).enumerate() {
-                    self.expect(a, p, &format!("argument {} of {}", i + 1, b.name()));
+                    self.expect_lazy(a, p, || format!("argument {} of {}", i + 1, b.name()));
                 }
                 ret
             }
@@ -358,7 +378,11 @@ impl Checker {
                     if !t.is_error()
                         && !matches!(
                             t,
-                            TypeId::BOOL | TypeId::INT | TypeId::REAL | TypeId::CHAR | TypeId::STRING
+                            TypeId::BOOL
+                                | TypeId::INT
+                                | TypeId::REAL
+                                | TypeId::CHAR
+                                | TypeId::STRING
                         )
                     {
                         let shown = self.types.display(t);

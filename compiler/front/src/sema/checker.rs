@@ -14,16 +14,15 @@ use super::codes;
 use super::flow::{BodyFlow, DefState};
 use super::suggest;
 use super::symbols::{
-    Owner, Predefined, PredefinedNames, RoutineId, RoutineInfo, Scope, Symbol, SymbolId,
-    SymbolKind,
+    Owner, Predefined, PredefinedNames, RoutineId, RoutineInfo, Scope, Symbol, SymbolId, SymbolKind,
 };
 use super::types::{Field, TypeId, TypeKind, TypeTable};
 use super::value::Value;
 use super::{CheckedProgram, ExprInfo, NameRef, SemaConfig};
 use irl_diagnostics::{Diagnostic, Span};
 use irl_syntax::ast::{
-    self, Decl, DeclGroup, Expr, ExprKind, GroupType, Ident, RoutineKind, Section,
-    SignalDirection, TypeExpr,
+    self, Decl, DeclGroup, Expr, ExprKind, GroupType, Ident, RoutineKind, Section, SignalDirection,
+    TypeExpr,
 };
 use std::collections::HashMap;
 
@@ -270,7 +269,12 @@ impl Checker {
         suggest::best(name, candidates).map(str::to_string)
     }
 
-    pub fn report_undeclared(&mut self, name: &Ident, what: &str, accept: fn(&Checker, Found) -> bool) {
+    pub fn report_undeclared(
+        &mut self,
+        name: &Ident,
+        what: &str,
+        accept: fn(&Checker, Found) -> bool,
+    ) {
         let mut d = Diagnostic::error(
             codes::UNDECLARED,
             format!("cannot find {what} `{}` in this scope", name.name),
@@ -307,10 +311,9 @@ impl Checker {
 
     pub fn is_type_name(&self, f: Found) -> bool {
         match f {
-            Found::Symbol(id) => matches!(
-                self.symbol(id).map(|s| &s.kind),
-                Some(SymbolKind::Type(_))
-            ),
+            Found::Symbol(id) => {
+                matches!(self.symbol(id).map(|s| &s.kind), Some(SymbolKind::Type(_)))
+            }
             Found::Predefined(Predefined::Type(_)) => true,
             _ => false,
         }
@@ -585,11 +588,7 @@ impl Checker {
                 }
                 let id = if is_const {
                     let value = self.constant_value(item, ty);
-                    self.declare(
-                        &item.name,
-                        SymbolKind::Constant { owner, ty, value },
-                        scope,
-                    )
+                    self.declare(&item.name, SymbolKind::Constant { owner, ty, value }, scope)
                 } else {
                     if let Some(init) = &item.init {
                         self.expect(init, ty, "an initial value");
@@ -653,8 +652,10 @@ impl Checker {
                 )
                 .with_primary(dir.span, "not allowed here"),
             );
-        } else if !matches!(ty, TypeId::BOOL | TypeId::INT | TypeId::REAL | TypeId::ERROR)
-            && !matches!(g.ty, GroupType::Continued)
+        } else if !matches!(
+            ty,
+            TypeId::BOOL | TypeId::INT | TypeId::REAL | TypeId::ERROR
+        ) && !matches!(g.ty, GroupType::Continued)
         {
             let span = match &g.ty {
                 GroupType::Given(t) => t.span(),
@@ -667,16 +668,17 @@ impl Checker {
                     format!("a signal cannot have type {shown}"),
                 )
                 .with_primary(span, "not BOOL, INT or REAL")
-                .with_note(
-                    "signals are BOOL (digital), INT (a group of bits) or REAL (analog)",
-                ),
+                .with_note("signals are BOOL (digital), INT (a group of bits) or REAL (analog)"),
             );
         }
         for item in &g.items {
             if let (Some(init), SignalDirection::Input) = (&item.init, dir.kind) {
                 self.report(
-                    Diagnostic::error(codes::WRITE_INPUT, "an INPUT signal cannot be given a value")
-                        .with_primary(init.span, "inputs are read from the controller"),
+                    Diagnostic::error(
+                        codes::WRITE_INPUT,
+                        "an INPUT signal cannot be given a value",
+                    )
+                    .with_primary(init.span, "inputs are read from the controller"),
                 );
             } else if let Some(init) = &item.init {
                 self.expect(init, ty, "a signal's initial value");
@@ -773,7 +775,12 @@ impl Checker {
 
     fn check_routine_body(&mut self, r: &ast::Routine, rid: RoutineId) {
         self.current_routine = Some(rid);
-        self.local_scope = Some(self.routine_scopes.get(rid.index()).cloned().unwrap_or_default());
+        self.local_scope = Some(
+            self.routine_scopes
+                .get(rid.index())
+                .cloned()
+                .unwrap_or_default(),
+        );
         for d in &r.decls {
             match d {
                 Decl::Const(s) => self.declare_section(s, true, Owner::Routine(rid)),
@@ -790,12 +797,18 @@ impl Checker {
         self.check_body(&r.body, Owner::Routine(rid));
         if r.kind == RoutineKind::Function
             && super::flow::falls_through(&r.body)
-            && !self.routines.get(rid.index()).is_some_and(|i| i.result.is_error())
+            && !self
+                .routines
+                .get(rid.index())
+                .is_some_and(|i| i.result.is_error())
         {
             self.report(
                 Diagnostic::error(
                     codes::MISSING_RETURN,
-                    format!("function `{}` can end without returning a value", r.name.name),
+                    format!(
+                        "function `{}` can end without returning a value",
+                        r.name.name
+                    ),
                 )
                 .with_primary(r.name.span, "not every path returns")
                 .with_secondary(
@@ -846,5 +859,76 @@ impl Checker {
     /// The record or array kind of a type, cloned out of the table (cheap: small vectors).
     pub fn kind(&self, t: TypeId) -> TypeKind {
         self.types.kind(t).clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use irl_diagnostics::SourceMap;
+
+    fn check(src: &str, dl: &str) -> (CheckedProgram, Vec<Diagnostic>) {
+        let mut map = SourceMap::new();
+        let f = map.add("t.irl", src);
+        let g = map.add("t.irld", dl);
+        let (p, _) = irl_syntax::parse_program(f, src);
+        let (d, _) = irl_syntax::parse_datalist(g, dl);
+        Checker::run(&p, Some(&d), &SemaConfig::default())
+    }
+
+    #[test]
+    fn lookup_order_is_local_program_datalist_predefined() {
+        let src = "PROGRAM t;\nVAR INT : pt := 1;\nPROCEDURE q;\nVAR REAL : pt;\nBEGIN\n  pt := 1.5;\n  WRITELN(pt);\nENDPROCEDURE\nBEGIN\n  q;\n  WRITELN(pt, other);\nENDPROGRAM\n";
+        let dl = "DATALIST t;\n  POSE : pt := ((1, 2, 3), ORIZYX(0, 0, 0));\n  INT : other := 2;\nENDDATALIST\n";
+        let (c, diags) = check(src, dl);
+        assert!(diags.is_empty(), "{diags:?}");
+        let kinds: Vec<&SymbolKind> = c
+            .exprs
+            .iter()
+            .filter_map(|e| match e.resolution {
+                super::super::Resolution::Symbol(id) => c.symbol(id).map(|s| &s.kind),
+                _ => None,
+            })
+            .collect();
+        // WRITELN(pt) in q reads the local REAL, WRITELN(pt, other) the global INT and
+        // the data-list item.
+        assert!(kinds.iter().any(|k| matches!(
+            k,
+            SymbolKind::Variable {
+                owner: Owner::Routine(_),
+                ty: TypeId::REAL,
+                ..
+            }
+        )));
+        assert!(kinds.iter().any(|k| matches!(
+            k,
+            SymbolKind::Variable {
+                owner: Owner::Program,
+                ty: TypeId::INT,
+                ..
+            }
+        )));
+        assert!(kinds.iter().any(|k| matches!(
+            k,
+            SymbolKind::DataItem {
+                ty: TypeId::INT,
+                ..
+            }
+        )));
+    }
+
+    #[test]
+    fn diagnostics_come_sorted_by_position() {
+        let src = "PROGRAM t;\nVAR INT : a, b;\nBEGIN\n  a := TRUE;\n  b := 1.5;\n  WRITELN(zz);\nENDPROGRAM\n";
+        let (_, diags) = check(src, "DATALIST t;\nENDDATALIST\n");
+        let starts: Vec<u32> = diags
+            .iter()
+            .filter_map(|d| d.primary_span())
+            .map(|s| s.start)
+            .collect();
+        let mut sorted = starts.clone();
+        sorted.sort_unstable();
+        assert_eq!(starts, sorted);
+        assert!(diags.len() >= 3);
     }
 }

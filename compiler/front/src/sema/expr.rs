@@ -1,12 +1,12 @@
 //! Typing of expressions: names, selections, operators, and the check of an expression
 //! against the type its context expects (where the implicit conversions are recorded).
 
+use super::Resolution;
 use super::builtins::SystemVar;
 use super::checker::{Checker, Found};
 use super::codes;
 use super::symbols::{Predefined, SymbolId, SymbolKind};
 use super::types::{Coercion, TypeId, TypeKind};
-use super::Resolution;
 use irl_diagnostics::Diagnostic;
 use irl_syntax::ast::{BinaryOp, Expr, ExprKind, Ident, SignalDirection, UnaryOp};
 
@@ -89,6 +89,21 @@ impl Checker {
     pub fn expect(&mut self, e: &Expr, want: TypeId, what: &str) -> bool {
         let got = self.expr(e, Some(want));
         self.fit(e, got, want, what)
+    }
+
+    /// [`Checker::expect`] with a context name built only when a mismatch is reported.
+    pub fn expect_lazy(&mut self, e: &Expr, want: TypeId, what: impl FnOnce() -> String) -> bool {
+        let got = self.expr(e, Some(want));
+        match self.coerce(got, want) {
+            Some(c) => {
+                self.set_coercion(e, c);
+                true
+            }
+            None => {
+                self.report_mismatch(e, got, want, &what());
+                false
+            }
+        }
     }
 
     /// The compatibility half of [`Checker::expect`], for an already typed `e`.
@@ -235,7 +250,10 @@ impl Checker {
                         format!("`{}` is a type, not a value", n.name),
                     )
                     .with_primary(n.span, "used as a value")
-                    .with_help(format!("build a value with `{}(…)` or an aggregate", n.name)),
+                    .with_help(format!(
+                        "build a value with `{}(…)` or an aggregate",
+                        n.name
+                    )),
                 );
                 TypeId::ERROR
             }
@@ -269,7 +287,10 @@ impl Checker {
             self.report(
                 Diagnostic::error(
                     codes::ARITY,
-                    format!("function `{}` takes {arity} argument(s) but none were given", n.name),
+                    format!(
+                        "function `{}` takes {arity} argument(s) but none were given",
+                        n.name
+                    ),
                 )
                 .with_primary(n.span, "called without arguments"),
             );
@@ -300,11 +321,11 @@ impl Checker {
         }
         if !self.types.is_record(bt) {
             let shown = self.types.display(bt);
-            let mut d = Diagnostic::error(
-                codes::NOT_RECORD,
-                format!("type {shown} has no fields"),
-            )
-            .with_primary(field.span, format!("`.{}` on a value of type {shown}", field.name));
+            let mut d = Diagnostic::error(codes::NOT_RECORD, format!("type {shown} has no fields"))
+                .with_primary(
+                    field.span,
+                    format!("`.{}` on a value of type {shown}", field.name),
+                );
             if bt == TypeId::ORIENTATION {
                 d = d.with_help(
                     "ORIENTATION is opaque: read it with QUATA…QUATD, VECTORN/O/A, ROTAXIS, ROTANGLE or ANGLEX/Y/Z",
@@ -320,7 +341,12 @@ impl Checker {
             }
             None => {
                 let shown = self.types.display(bt);
-                let names: Vec<&str> = self.types.fields(bt).iter().map(|f| f.name.as_str()).collect();
+                let names: Vec<&str> = self
+                    .types
+                    .fields(bt)
+                    .iter()
+                    .map(|f| f.name.as_str())
+                    .collect();
                 let mut d = Diagnostic::error(
                     codes::NO_FIELD,
                     format!("type {shown} has no field `{}`", field.name),
@@ -453,9 +479,7 @@ impl Checker {
                 Some(TypeId::REAL)
             }
             IntDiv | Mod if lt == TypeId::INT && rt == TypeId::INT => Some(TypeId::INT),
-            Add | Sub if lt == TypeId::POSITION && rt == TypeId::POSITION => {
-                Some(TypeId::POSITION)
-            }
+            Add | Sub if lt == TypeId::POSITION && rt == TypeId::POSITION => Some(TypeId::POSITION),
             Mul => match (lt, rt) {
                 (TypeId::POSE, TypeId::POSE) => Some(TypeId::POSE),
                 (TypeId::POSE, TypeId::POSITION) => Some(TypeId::POSITION),
@@ -535,10 +559,7 @@ impl Checker {
         }
         // `=` and `<>` compare any two values of one type (records, arrays, BOOL …)
         // except files, orientations and paths.
-        if equality
-            && lt == rt
-            && !matches!(lt, TypeId::FILE | TypeId::PATH | TypeId::VOID)
-        {
+        if equality && lt == rt && !matches!(lt, TypeId::FILE | TypeId::PATH | TypeId::VOID) {
             return Some(TypeId::BOOL);
         }
         None
@@ -624,7 +645,10 @@ impl Checker {
                             self.report(
                                 Diagnostic::error(
                                     codes::VAR_ARGUMENT,
-                                    format!("signal `{}` cannot be passed as a VAR argument", n.name),
+                                    format!(
+                                        "signal `{}` cannot be passed as a VAR argument",
+                                        n.name
+                                    ),
                                 )
                                 .with_primary(n.span, "a signal is not a variable")
                                 .with_help("copy it into a variable first"),
@@ -677,7 +701,10 @@ impl Checker {
                     self.report(
                         Diagnostic::error(
                             codes::VAR_ARGUMENT,
-                            format!("system variable `{}` cannot be passed as a VAR argument", n.name),
+                            format!(
+                                "system variable `{}` cannot be passed as a VAR argument",
+                                n.name
+                            ),
                         )
                         .with_primary(n.span, "not a variable"),
                     );

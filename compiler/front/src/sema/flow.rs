@@ -12,9 +12,9 @@
 //!   the current point; `unreachable` means no path reaches it (every variable counts as
 //!   assigned there, so dead code never warns).
 
-use irl_syntax::ast::{Stmt, StmtKind};
 use super::symbols::SymbolId;
-use std::collections::{HashMap, HashSet};
+use super::symbols::{FastMap, FastSet};
+use irl_syntax::ast::{Stmt, StmtKind};
 
 /// The identity of a block while its body is checked.
 pub fn block_key(stmts: &[Stmt]) -> usize {
@@ -66,12 +66,12 @@ impl DefState {
 #[derive(Clone, Debug, Default)]
 pub struct BodyFlow {
     /// Label key → (label symbol, block holding it).
-    pub labels: HashMap<String, (SymbolId, usize)>,
-    pub active_blocks: HashSet<usize>,
+    pub labels: FastMap<String, (SymbolId, usize)>,
+    pub active_blocks: FastSet<usize>,
     /// Variables whose definite assignment is tracked → their slot in a [`DefState`].
-    pub tracked: HashMap<SymbolId, usize>,
+    pub tracked: FastMap<SymbolId, usize>,
     /// Variables already warned about (one warning per variable).
-    pub warned: HashSet<SymbolId>,
+    pub warned: FastSet<SymbolId>,
 }
 
 /// The statement lists directly inside `s`.

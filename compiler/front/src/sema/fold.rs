@@ -39,8 +39,11 @@ impl Checker {
             Ok(v) => v,
             Err((span, msg)) => {
                 self.report(
-                    Diagnostic::error(codes::CONST_EVAL, format!("cannot evaluate this constant: {msg}"))
-                        .with_primary(span, msg),
+                    Diagnostic::error(
+                        codes::CONST_EVAL,
+                        format!("cannot evaluate this constant: {msg}"),
+                    )
+                    .with_primary(span, msg),
                 );
                 // A value is still "constant" for the caller: suppress E0111.
                 if let Some(i) = self.info_mut(e) {
@@ -99,9 +102,9 @@ impl Checker {
             ExprKind::Bool(b) => Ok(Some(Value::Bool(*b))),
             ExprKind::Name(_) => match info.resolution {
                 Resolution::Symbol(id) => Ok(match self.symbol(id).map(|s| &s.kind) {
-                    Some(SymbolKind::Constant { value, .. } | SymbolKind::DataItem { value, .. }) => {
-                        value.clone()
-                    }
+                    Some(
+                        SymbolKind::Constant { value, .. } | SymbolKind::DataItem { value, .. },
+                    ) => value.clone(),
                     _ => None,
                 }),
                 _ => Ok(None),
@@ -271,7 +274,9 @@ fn cmp<T: PartialOrd + ?Sized>(op: BinaryOp, a: &T, c: &T) -> Folded {
 
 fn vec3(v: &Value) -> Option<[f64; 3]> {
     match v {
-        Value::Record(f) if f.len() == 3 => Some([f[0].as_real()?, f[1].as_real()?, f[2].as_real()?]),
+        Value::Record(f) if f.len() == 3 => {
+            Some([f[0].as_real()?, f[1].as_real()?, f[2].as_real()?])
+        }
         _ => None,
     }
 }
@@ -282,7 +287,10 @@ fn builtin(b: Builtin, vs: &[Value], span: Span) -> Folded {
     let one = || r(0).ok_or((span, String::new()));
     let ori = |q: Option<[f64; 4]>| match q {
         Some(q) => Ok(Some(Value::Orientation(q))),
-        None => err(span, "the rotation is not defined (zero axis or zero quaternion)"),
+        None => err(
+            span,
+            "the rotation is not defined (zero axis or zero quaternion)",
+        ),
     };
     let Ok(x) = one() else {
         // Functions of non-REAL arguments.

@@ -30,8 +30,8 @@
 //! `motion` (the checks of each kind of node), `flow` (labels, reachability, returns,
 //! definite assignment), `fold` (constant folding), [`codes`] (diagnostic codes).
 
-pub mod builtins;
 mod aggregate;
+pub mod builtins;
 mod calls;
 mod checker;
 pub mod codes;

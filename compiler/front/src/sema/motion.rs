@@ -47,7 +47,11 @@ impl Checker {
     }
 
     fn report_joint_not_ptp(&mut self, e: &Expr, kind: MotionKind) {
-        let k = if kind == MotionKind::Lin { "LIN" } else { "CIRCLE" };
+        let k = if kind == MotionKind::Lin {
+            "LIN"
+        } else {
+            "CIRCLE"
+        };
         self.report(
             Diagnostic::error(
                 codes::JOINT_NOT_PTP,
@@ -55,19 +59,18 @@ impl Checker {
             )
             .with_primary(e.span, "this is a JOINT")
             .with_help("use MOVE PTP for a JOINT target")
-            .with_note(format!("{k} moves in a Cartesian path; a JOINT gives axis values")),
+            .with_note(format!(
+                "{k} moves in a Cartesian path; a JOINT gives axis values"
+            )),
         );
     }
 
     fn report_bad_target(&mut self, e: &Expr, t: TypeId, what: &str, allowed: &str) {
         let shown = self.types.display(t);
         self.report(
-            Diagnostic::error(
-                codes::MOTION_TARGET,
-                format!("{shown} cannot be {what}"),
-            )
-            .with_primary(e.span, format!("this is {shown}"))
-            .with_note(format!("{what} is {allowed}")),
+            Diagnostic::error(codes::MOTION_TARGET, format!("{shown} cannot be {what}"))
+                .with_primary(e.span, format!("this is {shown}"))
+                .with_note(format!("{what} is {allowed}")),
         );
     }
 
@@ -175,7 +178,7 @@ impl Checker {
                     self.fit(&p.value, t, want, &format!("{} ({})", mp.name(), mp.unit()))
                 }
             } else {
-                self.expect(&p.value, want, &format!("{} ({})", mp.name(), mp.unit()))
+                self.expect_lazy(&p.value, want, || format!("{} ({})", mp.name(), mp.unit()))
             };
             if ok {
                 self.check_param_range(mp, &p.value);
@@ -196,7 +199,10 @@ impl Checker {
                     codes::MOTION_PARAM_RANGE,
                     format!("{} = {bad} is out of range", mp.name()),
                 )
-                .with_primary(value.span, format!("must be {} ({})", range.describe(), mp.unit())),
+                .with_primary(
+                    value.span,
+                    format!("must be {} ({})", range.describe(), mp.unit()),
+                ),
             );
         }
     }

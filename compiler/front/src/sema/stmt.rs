@@ -1,13 +1,13 @@
 //! Statements: assignment, control flow, labels and jumps, RETURN, WAIT; the walk over a
 //! body that keeps the flow facts (see `flow`) up to date.
 
+use super::NameRef;
 use super::checker::Checker;
 use super::codes;
 use super::expr::{Root, WriteKind};
 use super::flow::{self, BodyFlow, DefState};
 use super::symbols::{Owner, SymbolKind};
 use super::types::{Coercion, TypeId};
-use super::NameRef;
 use irl_diagnostics::{Diagnostic, Span};
 use irl_syntax::ast::{CaseArm, CaseConst, CaseLabel, CaseLit, Expr, Ident, Stmt, StmtKind};
 
@@ -200,7 +200,14 @@ impl Checker {
         self.mark_assigned(root);
     }
 
-    fn for_stmt(&mut self, var: &Ident, from: &Expr, to: &Expr, step: Option<&Expr>, body: &[Stmt]) {
+    fn for_stmt(
+        &mut self,
+        var: &Ident,
+        from: &Expr,
+        to: &Expr,
+        step: Option<&Expr>,
+        body: &[Stmt],
+    ) {
         self.expect(from, TypeId::INT, "a FOR start value");
         self.expect(to, TypeId::INT, "a FOR end value");
         if let Some(st) = step
@@ -217,8 +224,10 @@ impl Checker {
                 self.names.insert(var.span, NameRef::Symbol(id));
                 let sym = self.symbol(id);
                 let ok = sym.is_some_and(|s| {
-                    matches!(s.kind, SymbolKind::Variable { .. } | SymbolKind::Param { .. })
-                        && (s.value_type() == TypeId::INT || s.value_type().is_error())
+                    matches!(
+                        s.kind,
+                        SymbolKind::Variable { .. } | SymbolKind::Param { .. }
+                    ) && (s.value_type() == TypeId::INT || s.value_type().is_error())
                 });
                 if !ok {
                     let (what, ty, decl) = sym.map_or(("name", TypeId::ERROR, var.span), |s| {
@@ -353,7 +362,10 @@ impl Checker {
     /// The value of a CASE label, checked against the selector type.
     fn case_const(&mut self, c: &CaseConst, sel: Option<TypeId>) -> Option<i64> {
         let (value, ty) = match c.lit {
-            CaseLit::Int(v) => (if c.negated { v.checked_neg() } else { Some(v) }, TypeId::INT),
+            CaseLit::Int(v) => (
+                if c.negated { v.checked_neg() } else { Some(v) },
+                TypeId::INT,
+            ),
             CaseLit::Char(ch) => {
                 if c.negated {
                     self.report(
@@ -439,7 +451,11 @@ impl Checker {
             }
             (_, Some(v)) => {
                 self.expr(v, None);
-                let where_ = if result.is_some() { "a procedure" } else { "the main program" };
+                let where_ = if result.is_some() {
+                    "a procedure"
+                } else {
+                    "the main program"
+                };
                 self.report(
                     Diagnostic::error(
                         codes::RETURN_VALUE,

@@ -60,7 +60,10 @@ mod tests {
 
     #[test]
     fn best_picks_closest_and_ignores_far() {
-        assert_eq!(best("prepiont", ["home", "prepoint", "depot"]), Some("prepoint"));
+        assert_eq!(
+            best("prepiont", ["home", "prepoint", "depot"]),
+            Some("prepoint")
+        );
         assert_eq!(best("zz", ["home", "depot"]), None);
         assert_eq!(best("SPED", ["SPEED", "SPEED_ORI"]), Some("SPEED"));
     }

@@ -143,7 +143,7 @@ pub struct RoutineInfo {
 /// One name space: keys are upper case.
 #[derive(Clone, Debug, Default)]
 pub struct Scope {
-    names: HashMap<String, SymbolId>,
+    names: FastMap<String, SymbolId>,
 }
 
 impl Scope {
@@ -178,12 +178,12 @@ pub enum Predefined {
 /// The table of predefined names (built once per check).
 #[derive(Debug, Clone)]
 pub struct PredefinedNames {
-    names: HashMap<&'static str, Predefined>,
+    names: FastMap<&'static str, Predefined>,
 }
 
 impl PredefinedNames {
     pub fn new() -> PredefinedNames {
-        let mut names = HashMap::new();
+        let mut names = FastMap::default();
         for t in [
             "BOOL",
             "INT",
@@ -243,6 +243,17 @@ mod tests {
     }
 
     #[test]
+    fn fast_hasher_separates_keys() {
+        use std::hash::{BuildHasher, BuildHasherDefault};
+        let b = BuildHasherDefault::<FastHasher>::default();
+        assert_ne!(b.hash_one("PREPOINT"), b.hash_one("PREPOINS"));
+        assert_ne!(b.hash_one(SymbolId(1)), b.hash_one(SymbolId(2)));
+        let mut m: FastMap<String, u32> = FastMap::default();
+        m.insert("A".into(), 1);
+        assert_eq!(m.get("A"), Some(&1));
+    }
+
+    #[test]
     fn predefined_names_are_all_there() {
         let p = PredefinedNames::new();
         assert_eq!(p.get("POSE"), Some(Predefined::Type(TypeId::POSE)));
@@ -251,3 +262,42 @@ mod tests {
         assert_eq!(p.get("INC"), None);
     }
 }
+
+/// A fast, non-cryptographic hasher for the checker's maps (FxHash's multiply-rotate:
+/// the keys are names and small ids from one file, not adversarial input worth SipHash's
+/// cost in a pass that must stay cheap on 100,000-line programs).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FastHasher(u64);
+
+impl std::hash::Hasher for FastHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        const K: u64 = 0x51_7c_c1_b7_27_22_0a_95;
+        for chunk in bytes.chunks(8) {
+            let mut buf = [0u8; 8];
+            buf[..chunk.len()].copy_from_slice(chunk);
+            self.0 = (self.0.rotate_left(5) ^ u64::from_le_bytes(buf)).wrapping_mul(K);
+        }
+    }
+
+    fn write_u32(&mut self, v: u32) {
+        self.write_u64(u64::from(v));
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        const K: u64 = 0x51_7c_c1_b7_27_22_0a_95;
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(K);
+    }
+
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+/// A `HashMap` with [`FastHasher`].
+pub type FastMap<K, V> = HashMap<K, V, std::hash::BuildHasherDefault<FastHasher>>;
+/// A `HashSet` with [`FastHasher`].
+pub type FastSet<K> = std::collections::HashSet<K, std::hash::BuildHasherDefault<FastHasher>>;

@@ -69,11 +69,19 @@ pub enum TypeKind {
     /// Opaque rotation (a unit quaternion at run time).
     Orientation,
     /// `ARRAY [lo..hi, …] OF elem`; `dims` holds the inclusive bounds of each dimension.
-    Array { dims: Vec<(i64, i64)>, elem: TypeId },
+    Array {
+        dims: Vec<(i64, i64)>,
+        elem: TypeId,
+    },
     /// `LIST OF elem`: growable, indexed from 1.
-    List { elem: TypeId },
+    List {
+        elem: TypeId,
+    },
     /// A record; `name` is the predefined or `TYPE` name when it has one.
-    Record { name: Option<String>, fields: Vec<Field> },
+    Record {
+        name: Option<String>,
+        fields: Vec<Field>,
+    },
     /// A sequence of motion targets (an aggregate of targets).
     Path,
 }
@@ -363,7 +371,10 @@ mod tests {
         assert_eq!(t.display(TypeId::AXIS_REALS), "ARRAY [1..6] OF REAL");
         assert_eq!(t.fields(TypeId::MAIN_JOINT).len(), 6);
         assert_eq!(t.fields(TypeId::ADD_JOINT).len(), 1);
-        assert_eq!(t.field(TypeId::ROBTARGET, "turns"), Some((2, TypeId::TURNS)));
+        assert_eq!(
+            t.field(TypeId::ROBTARGET, "turns"),
+            Some((2, TypeId::TURNS))
+        );
         assert_eq!(t.field(TypeId::MAIN_JOINT, "a6"), Some((5, TypeId::REAL)));
         assert_eq!(t.field(TypeId::MAIN_JOINT, "a7"), None);
     }

@@ -56,7 +56,7 @@ pub mod quat {
     /// Rotation by `deg` degrees about the unit axis `axis`.
     pub fn axis_angle(axis: [f64; 3], deg: f64) -> Option<Quat> {
         let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
-        if !(n > 1e-12) || !deg.is_finite() {
+        if n.is_nan() || n <= 1e-12 || !deg.is_finite() {
             return None;
         }
         let h = deg.to_radians() / 2.0;
@@ -81,7 +81,7 @@ pub mod quat {
 
     pub fn normalise(q: Quat) -> Option<Quat> {
         let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !(n > 1e-12) || !n.is_finite() {
+        if n.is_nan() || n <= 1e-12 || !n.is_finite() {
             return None;
         }
         Some([q[0] / n, q[1] / n, q[2] / n, q[3] / n])

@@ -212,7 +212,6 @@ impl SystemSpec {
         SemaConfig {
             main_axes: self.main_axes,
             add_axes: self.add_axes,
-            ..SemaConfig::default()
         }
     }
 

@@ -43,20 +43,17 @@ impl Resolver {
     }
 
     fn resolve(&mut self, f: SpecFile, spec: &mut SystemSpec) {
-        if let Some(robot) = f.robot {
-            if let Some(r) = self.robot(&robot) {
-                spec.robot = r;
-            }
+        if let Some(r) = f.robot.as_ref().and_then(|robot| self.robot(robot)) {
+            spec.robot = r;
         }
         if let Some(axes) = &f.axes {
             let axes = axes.get_ref();
             if let Some(n) = self.axis_count(&axes.main, MAIN_AXES_RANGE, "main") {
                 spec.main_axes = n;
             }
-            if let Some(add) = &axes.add {
-                if let Some(n) = self.axis_count(add, ADD_AXES_RANGE, "additional") {
-                    spec.add_axes = n;
-                }
+            let add = axes.add.as_ref();
+            if let Some(n) = add.and_then(|a| self.axis_count(a, ADD_AXES_RANGE, "additional")) {
+                spec.add_axes = n;
             }
         }
         spec.limits = match &f.joints {
@@ -178,10 +175,9 @@ impl Resolver {
             let Some(index) = self.axis_index(key, main, add) else {
                 continue;
             };
-            if let Some(limit) = self.joint(key.get_ref(), joint.get_ref()) {
-                if let Some(slot) = slots.get_mut(index) {
-                    *slot = Some(limit);
-                }
+            let limit = self.joint(key.get_ref(), joint.get_ref());
+            if let (Some(limit), Some(slot)) = (limit, slots.get_mut(index)) {
+                *slot = Some(limit);
             }
         }
         let missing: Vec<String> = (0..main + add)
@@ -241,7 +237,9 @@ impl Resolver {
                 self.diags.push(
                     Diagnostic::error(
                         codes::AXIS_COUNT_MISMATCH,
-                        format!("`{name}` is not an axis of this robot: it has {count} {kind} axes"),
+                        format!(
+                            "`{name}` is not an axis of this robot: it has {count} {kind} axes"
+                        ),
                     )
                     .with_primary(self.span(key.span()), "no such axis")
                     .with_help("remove this entry, or raise the axis count in `[axes]`"),
@@ -313,11 +311,11 @@ impl Resolver {
         let (ok, rule) = match range {
             Range::Positive => (x > 0.0, "must be above 0"),
             Range::NonNegative => (x >= 0.0, "must be 0 or more"),
-            Range::Percent => (x > 0.0 && x <= 100.0, "is a percentage: above 0 and at most 100"),
-            Range::PercentOrZero => (
-                (0.0..=100.0).contains(&x),
-                "is a percentage from 0 to 100",
+            Range::Percent => (
+                x > 0.0 && x <= 100.0,
+                "is a percentage: above 0 and at most 100",
             ),
+            Range::PercentOrZero => ((0.0..=100.0).contains(&x), "is a percentage from 0 to 100"),
         };
         if ok && x.is_finite() {
             x
@@ -377,7 +375,9 @@ impl Resolver {
                     )
                     .with_primary(port_span, "second mapping of this port")
                     .with_secondary(first, "first mapped here")
-                    .with_help("give each port one entry; inputs and outputs are numbered separately"),
+                    .with_help(
+                        "give each port one entry; inputs and outputs are numbered separately",
+                    ),
                 );
                 continue;
             }
@@ -482,16 +482,31 @@ fn toml_error(file: FileId, text: &str, e: &toml::de::Error) -> Diagnostic {
             d = d.with_fix(format!("did you mean `{best}`?"), span, best.clone());
         }
         if !expected.is_empty() {
-            d = d.with_note(format!("the keys allowed here are {}", expected.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")));
+            d = d.with_note(format!(
+                "the keys allowed here are {}",
+                expected
+                    .iter()
+                    .map(|k| format!("`{k}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
         }
         return d;
     }
     let (code, title, label) = if message.starts_with("invalid type") {
         (codes::WRONG_TYPE, "value of the wrong type", "wrong type")
     } else if message.starts_with("missing field") {
-        (codes::MISSING_KEY, "a required key is missing", "in this table")
+        (
+            codes::MISSING_KEY,
+            "a required key is missing",
+            "in this table",
+        )
     } else if message.starts_with("unknown variant") {
-        (codes::UNKNOWN_VARIANT, "value not in the allowed set", "not allowed here")
+        (
+            codes::UNKNOWN_VARIANT,
+            "value not in the allowed set",
+            "not allowed here",
+        )
     } else {
         (codes::TOML_SYNTAX, "invalid TOML", "here")
     };
@@ -499,9 +514,15 @@ fn toml_error(file: FileId, text: &str, e: &toml::de::Error) -> Diagnostic {
     let message = message.replace("unknown variant", "unknown value");
     let mut d = Diagnostic::error(code, format!("{title}: {message}")).with_primary(span, label);
     d = match code {
-        c if c == codes::MISSING_KEY => d.with_help("add the key; docs/language-files.md lists every key"),
-        c if c == codes::WRONG_TYPE => d.with_help("numbers are written without quotes, names with quotes"),
-        c if c == codes::TOML_SYNTAX => d.with_help("the specification is a TOML file: see https://toml.io"),
+        c if c == codes::MISSING_KEY => {
+            d.with_help("add the key; docs/language-files.md lists every key")
+        }
+        c if c == codes::WRONG_TYPE => {
+            d.with_help("numbers are written without quotes, names with quotes")
+        }
+        c if c == codes::TOML_SYNTAX => {
+            d.with_help("the specification is a TOML file: see https://toml.io")
+        }
         _ => d,
     };
     d
@@ -608,24 +629,44 @@ kind = "group"
             [codes::LIMITS_REVERSED]
         );
         assert_eq!(codes_of("[axes]\nmain = 0"), [codes::AXIS_COUNT_RANGE]);
-        assert_eq!(codes_of("[joints]\nA7 = { lower = 0, upper = 1 }"), [codes::AXIS_COUNT_MISMATCH]);
-        assert_eq!(codes_of("[joints]\nA1 = { lower = 0, upper = 1 }"), [codes::AXIS_COUNT_MISMATCH]);
+        assert_eq!(
+            codes_of("[joints]\nA7 = { lower = 0, upper = 1 }"),
+            [codes::AXIS_COUNT_MISMATCH]
+        );
+        assert_eq!(
+            codes_of("[joints]\nA1 = { lower = 0, upper = 1 }"),
+            [codes::AXIS_COUNT_MISMATCH]
+        );
         assert_eq!(codes_of("robot = \"KR 5\""), [codes::ROBOT_NAME_SYNTAX]);
         assert_eq!(codes_of("[defaults]\nR_SPEED = -1"), [codes::VALUE_RANGE]);
-        assert_eq!(codes_of("[defaults]\nR_SPEED_PTP = 150"), [codes::VALUE_RANGE]);
+        assert_eq!(
+            codes_of("[defaults]\nR_SPEED_PTP = 150"),
+            [codes::VALUE_RANGE]
+        );
         assert_eq!(codes_of("[defaults]\nR_ACC = nan"), [codes::VALUE_RANGE]);
         assert_eq!(
             codes_of("[[inputs]]\nport = 1\nsignal = \"a\"\n[[inputs]]\nport = 1\nsignal = \"b\""),
             [codes::DUPLICATE_PORT]
         );
-        assert_eq!(codes_of("[[outputs]]\nport = 0\nsignal = \"a\""), [codes::PORT_RANGE]);
-        assert_eq!(codes_of("[[outputs]]\nport = 1\nsignal = \"1a\""), [codes::SIGNAL_NAME_SYNTAX]);
         assert_eq!(
-            codes_of("[[outputs]]\nport = 1\nsignal = \"a\"\n[[outputs]]\nport = 2\nsignal = \"A\""),
+            codes_of("[[outputs]]\nport = 0\nsignal = \"a\""),
+            [codes::PORT_RANGE]
+        );
+        assert_eq!(
+            codes_of("[[outputs]]\nport = 1\nsignal = \"1a\""),
+            [codes::SIGNAL_NAME_SYNTAX]
+        );
+        assert_eq!(
+            codes_of(
+                "[[outputs]]\nport = 1\nsignal = \"a\"\n[[outputs]]\nport = 2\nsignal = \"A\""
+            ),
             [codes::DUPLICATE_SIGNAL]
         );
         // inputs and outputs are numbered separately
-        assert!(codes_of("[[inputs]]\nport = 1\nsignal = \"a\"\n[[outputs]]\nport = 1\nsignal = \"b\"").is_empty());
+        assert!(
+            codes_of("[[inputs]]\nport = 1\nsignal = \"a\"\n[[outputs]]\nport = 1\nsignal = \"b\"")
+                .is_empty()
+        );
     }
 
     #[test]
@@ -634,7 +675,12 @@ kind = "group"
         assert!(d.is_empty());
         assert_eq!(s.robot, RobotRef::File("cell/r1.robot.toml".into()));
         let (_, d) = load(FileId(0), "robot = \"KR5\"");
-        assert_eq!(d.first().and_then(|d| d.fix.as_ref()).map(|f| f.replacement.as_str()), Some("\"kr5\""));
+        assert_eq!(
+            d.first()
+                .and_then(|d| d.fix.as_ref())
+                .map(|f| f.replacement.as_str()),
+            Some("\"kr5\"")
+        );
     }
 
     #[test]

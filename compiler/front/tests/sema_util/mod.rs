@@ -43,7 +43,11 @@ pub fn located(r: &Run) -> Vec<(String, String, usize)> {
         .map(|d| {
             let (file, line) = d
                 .primary_span()
-                .and_then(|s| r.map.get(s.file).map(|f| (f.name().to_string(), f.line_col(s.start as usize).line)))
+                .and_then(|s| {
+                    r.map
+                        .get(s.file)
+                        .map(|f| (f.name().to_string(), f.line_col(s.start as usize).line))
+                })
                 .unwrap_or_default();
             (d.code.as_str().to_string(), file, line)
         })
@@ -62,7 +66,8 @@ pub fn codes(r: &Run) -> Vec<(String, usize)> {
 pub fn assert_codes(src: &str, expected: &[(&str, usize)]) {
     let r = run(src);
     let got = codes(&r);
-    let mut want: Vec<(String, usize)> = expected.iter().map(|(c, l)| (c.to_string(), *l)).collect();
+    let mut want: Vec<(String, usize)> =
+        expected.iter().map(|(c, l)| (c.to_string(), *l)).collect();
     want.sort();
     assert_eq!(
         got,

@@ -1,5 +1,5 @@
-//! The check is linear: a generated 100,000-line program checks in well under 0.2 s
-//! (release only: `cargo test --release -p irl-compiler --test sema_perf`).
+//! A generated large program checks clean. Its speed is measured by the criterion
+//! benchmark `check/100k_lines` (compiler/front/benches), never by a timed test.
 
 mod sema_util;
 
@@ -32,29 +32,6 @@ pub fn big_program(lines: usize) -> String {
     }
     s.push_str("  WRITELN(r0);\nENDPROGRAM\n");
     s
-}
-
-#[cfg(not(debug_assertions))]
-#[test]
-fn hundred_thousand_lines_check_fast() {
-    use irl_compiler::sema::{self, SemaConfig};
-    let src = big_program(100_000);
-    assert!(src.lines().count() >= 99_000);
-    let mut map = irl_diagnostics::SourceMap::new();
-    let f = map.add("big.irl", src.as_str());
-    let (program, parse_diags) = irl_syntax::parse_program(f, &src);
-    assert!(parse_diags.is_empty(), "{:?}", parse_diags.first());
-    // Best of three, so a busy shared machine does not decide the result.
-    let mut best = f64::INFINITY;
-    for _ in 0..3 {
-        let t = std::time::Instant::now();
-        let (_checked, diags) = sema::check(&program, None, &SemaConfig::default());
-        best = best.min(t.elapsed().as_secs_f64());
-        let errors: Vec<_> = diags.iter().filter(|d| d.is_error()).collect();
-        assert!(errors.is_empty(), "{:?}", errors.first());
-    }
-    println!("sema check of {} lines: {:.1} ms", src.lines().count(), best * 1e3);
-    assert!(best < 0.2, "check took {best:.3} s");
 }
 
 #[test]

@@ -1,0 +1,76 @@
+//! `check/100k_lines`: the whole front-end (decode, lex, parse, sema, spec, I/O map) on a
+//! generated 100,000-line program with its data list and specification.
+//! Throughput is reported in lines (elements) per second.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use irl_compiler::driver::check_source;
+use std::hint::black_box;
+use std::time::Duration;
+
+fn check_100k(c: &mut Criterion) {
+    let (program, datalist, spec) = irl_tests::generator::program(100_000, 1);
+    let lines = program.lines().count() as u64;
+    let mut group = c.benchmark_group("check");
+    group.throughput(Throughput::Elements(lines));
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_secs(1));
+    group.measurement_time(Duration::from_secs(2));
+    group.bench_function("100k_lines", |b| {
+        b.iter(|| {
+            let o = check_source(
+                "gen.irl",
+                black_box(&program),
+                Some(("gen.irld", &datalist)),
+                Some(("gen.spec.toml", &spec)),
+            );
+            black_box(o.diagnostics.len())
+        })
+    });
+    group.finish();
+}
+
+/// The phases alone, to see which one dominates: `parse/100k_lines` (lex + parse) and
+/// `sema/100k_lines` (semantic analysis of the already parsed tree and data list).
+fn phases_100k(c: &mut Criterion) {
+    let (program, datalist, _) = irl_tests::generator::program(100_000, 1);
+    let lines = program.lines().count() as u64;
+    let mut map = irl_diagnostics::SourceMap::new();
+    let file = map.add("gen.irl", program.clone());
+    let dl_file = map.add("gen.irld", datalist.clone());
+    let mut parse = c.benchmark_group("parse");
+    parse.throughput(Throughput::Elements(lines));
+    parse.sample_size(10);
+    parse.warm_up_time(Duration::from_secs(1));
+    parse.measurement_time(Duration::from_secs(2));
+    parse.bench_function("100k_lines", |b| {
+        b.iter(|| {
+            black_box(irl_syntax::parse_program(file, black_box(&program)))
+                .1
+                .len()
+        })
+    });
+    parse.finish();
+    let (ast, _) = irl_syntax::parse_program(file, &program);
+    let (dl, _) = irl_syntax::parse_datalist(dl_file, &datalist);
+    let config = irl_compiler::sema::SemaConfig::default();
+    let mut sema = c.benchmark_group("sema");
+    sema.throughput(Throughput::Elements(lines));
+    sema.sample_size(10);
+    sema.warm_up_time(Duration::from_secs(1));
+    sema.measurement_time(Duration::from_secs(2));
+    sema.bench_function("100k_lines", |b| {
+        b.iter(|| {
+            black_box(irl_compiler::sema::check(
+                black_box(&ast),
+                Some(&dl),
+                &config,
+            ))
+            .1
+            .len()
+        })
+    });
+    sema.finish();
+}
+
+criterion_group!(benches, check_100k, phases_100k);
+criterion_main!(benches);
