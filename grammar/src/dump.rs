@@ -11,10 +11,7 @@ use std::fmt::Write;
 /// Print a program tree.
 pub fn dump(program: &Program) -> String {
     let mut w = Dumper::default();
-    w.line(
-        &format!("program {}", program.name.name),
-        program.span,
-    );
+    w.line(&format!("program {}", program.name.name), program.span);
     w.nested(|w| {
         for d in &program.decls {
             w.decl(d);

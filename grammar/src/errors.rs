@@ -121,8 +121,18 @@ pub(crate) fn describe_expected(expected: &[String]) -> Vec<String> {
             summary.push(phrase.to_owned());
         }
     };
-    take(&mut names, DECLARATION_STARTERS, &["VAR", "PROCEDURE"], "a declaration");
-    take(&mut names, STATEMENT_STARTERS, &["IF", "MOVE", "identifier"], "a statement");
+    take(
+        &mut names,
+        DECLARATION_STARTERS,
+        &["VAR", "PROCEDURE"],
+        "a declaration",
+    );
+    take(
+        &mut names,
+        STATEMENT_STARTERS,
+        &["IF", "MOVE", "identifier"],
+        "a statement",
+    );
     take(
         &mut names,
         EXPRESSION_STARTERS,
@@ -165,12 +175,16 @@ fn found_text(src: &str, l: usize, r: usize, tok: &Token<'_>) -> String {
     }
 }
 
-/// The end of the last real token before `offset` (where a missing `;` belongs).
-fn previous_end(ends: &[u32], offset: usize) -> Option<usize> {
-    let i = ends.partition_point(|&e| (e as usize) <= offset);
-    i.checked_sub(1)
-        .and_then(|i| ends.get(i))
-        .map(|&e| e as usize)
+/// True when the token at `offset` comes right after a lexical error token (then the
+/// parse error is a consequence of that error and is not reported).
+fn follows_error(lexer: &Lexer<'_>, offset: usize) -> bool {
+    lexer.error_token_end_before(offset).is_some_and(|end| {
+        // only white space between the error token and this one
+        lexer
+            .source()
+            .get(end..offset)
+            .is_some_and(|gap| gap.trim().is_empty())
+    })
 }
 
 /// The diagnostic for one parse error, or `None` when the lexer already reported it.
@@ -180,20 +194,27 @@ pub(crate) fn parse_error(
     err: &ParseError<usize, Token<'_>, LexError>,
     lexer: &Lexer<'_>,
 ) -> Option<Diagnostic> {
-    let token_ends = lexer.token_ends();
     match err {
         ParseError::UnrecognizedToken {
             token: (l, tok, r),
             expected,
         } => {
             // The lexer reported this token, or the token right before it.
-            let after_error = previous_end(token_ends, *l).is_some_and(|e| lexer.is_error_end(e));
-            if *tok == Token::Error || after_error {
+            if *tok == Token::Error || follows_error(lexer, *l) {
                 return None;
             }
             let found = found_text(src, *l, *r, tok);
             let span = Span::new(file, *l, *r);
-            Some(unexpected(file, src, span, &found, expected, tok, token_ends, E::Token))
+            Some(unexpected(
+                file,
+                src,
+                span,
+                &found,
+                expected,
+                tok,
+                lexer,
+                E::Token,
+            ))
         }
         ParseError::UnrecognizedEof { location, expected } => {
             let at = (*location).min(src.len());
@@ -205,7 +226,7 @@ pub(crate) fn parse_error(
                 "end of file",
                 expected,
                 &Token::Error,
-                token_ends,
+                lexer,
                 E::Eof,
             ))
         }
@@ -237,7 +258,7 @@ fn unexpected(
     found: &str,
     expected: &[String],
     tok: &Token<'_>,
-    token_ends: &[u32],
+    lexer: &Lexer<'_>,
     kind: E,
 ) -> Diagnostic {
     let wanted = describe_expected(expected);
@@ -257,16 +278,21 @@ fn unexpected(
     let keyword = tok
         .fixed_text()
         .is_some_and(|w| w.chars().all(|c| c.is_ascii_alphabetic() || c == '_'));
-    if semicolon {
-        if let Some(end) = previous_end(token_ends, span.start as usize)
-            .filter(|&end| keyword || kind == E::Eof || line_break_between(src, end, span.start as usize))
-        {
-            let at = Span::point(file, end);
-            return Diagnostic::error(code, message)
-                .with_primary(at, "expected `;`")
-                .with_secondary(span, format!("unexpected {found}"))
-                .with_fix("add `;` here", at, ";");
-        }
+    let after_previous = if semicolon {
+        lexer
+            .previous_token_end(span.start as usize)
+            .filter(|&end| {
+                keyword || kind == E::Eof || line_break_between(src, end, span.start as usize)
+            })
+    } else {
+        None
+    };
+    if let Some(end) = after_previous {
+        let at = Span::point(file, end);
+        return Diagnostic::error(code, message)
+            .with_primary(at, "expected `;`")
+            .with_secondary(span, format!("unexpected {found}"))
+            .with_fix("add `;` here", at, ";");
     }
     let mut d = Diagnostic::error(code, message).with_primary(
         span,
@@ -278,14 +304,18 @@ fn unexpected(
     );
     if let Some((closer, opened)) = CLOSERS.iter().find(|(c, _)| names.contains(c)) {
         d = d.with_help(format!("add `{closer}` to close the {opened}"));
-    } else if matches!(tok, Token::Eq | Token::Ne | Token::Lt | Token::Le | Token::Gt | Token::Ge) {
+    } else if matches!(
+        tok,
+        Token::Eq | Token::Ne | Token::Lt | Token::Le | Token::Gt | Token::Ge
+    ) {
         d = d.with_note("comparisons do not chain: write `a < b AND b < c`");
-    } else if let Some(word) = tok.fixed_text() {
-        if keyword && wanted.iter().any(|w| w == "an identifier") {
-            d = d.with_note(format!(
-                "`{word}` is a reserved word and cannot be used as a name"
-            ));
-        }
+    } else if let Some(word) = tok
+        .fixed_text()
+        .filter(|_| keyword && wanted.iter().any(|w| w == "an identifier"))
+    {
+        d = d.with_note(format!(
+            "`{word}` is a reserved word and cannot be used as a name"
+        ));
     }
     d
 }

@@ -267,7 +267,9 @@ fn paren_comment<'s>(lex: &mut L<'s>) -> Result<Skip, LexError> {
 }
 
 fn int_literal<'s>(lex: &mut L<'s>) -> Result<i64, LexError> {
-    lex.slice().parse::<i64>().map_err(|_| LexError::IntOverflow)
+    lex.slice()
+        .parse::<i64>()
+        .map_err(|_| LexError::IntOverflow)
 }
 
 fn real_literal<'s>(lex: &mut L<'s>) -> Result<f64, LexError> {
@@ -436,6 +438,9 @@ pub enum Mode {
     DataList,
 }
 
+/// How many errors per file get their missing `;` placed after the previous token.
+const RELEX_BUDGET: u32 = 64;
+
 /// A token with its byte range, as lalrpop's external-lexer interface wants it.
 pub type Spanned<'s> = (usize, Token<'s>, usize);
 
@@ -455,8 +460,8 @@ pub struct Lexer<'s> {
     /// offset, sorted by offset; used by the parser's repair of fatal errors.
     insertions: Vec<(usize, Token<'s>)>,
     next_insertion: usize,
-    /// End offsets of the real tokens returned so far (for "expected `;` here").
-    ends: Vec<u32>,
+    /// How many more times [`Lexer::previous_token_end`] may re-lex (it is O(n)).
+    relex_budget: std::cell::Cell<u32>,
     /// End offsets of the error tokens returned so far (a parse error right after one
     /// is a consequence of the lexical error and is not reported).
     error_ends: Vec<u32>,
@@ -499,21 +504,38 @@ impl<'s> Lexer<'s> {
             lookahead: None,
             insertions: insertions.to_vec(),
             next_insertion: 0,
-            ends: Vec::new(),
+            relex_budget: std::cell::Cell::new(RELEX_BUDGET),
             error_ends: Vec::new(),
             comment_to_end: false,
             diagnostics: Vec::new(),
         }
     }
 
-    /// End offsets of the real tokens returned so far, ascending.
-    pub fn token_ends(&self) -> &[u32] {
-        &self.ends
+    /// The end of the last token before `offset` (a token start), found by lexing the
+    /// text before it again; `None` at the start of the file, off a character boundary,
+    /// or once the per-file budget of re-lexing (for "expected `;` here") is spent.
+    /// Keeping every token end instead would cost memory on every correct file.
+    pub fn previous_token_end(&self, offset: usize) -> Option<usize> {
+        let budget = self.relex_budget.get();
+        if budget == 0 {
+            return None;
+        }
+        self.relex_budget.set(budget - 1);
+        let before = self.inner.source().get(..offset)?;
+        Token::lexer(before).spanned().map(|(_, r)| r.end).last()
     }
 
-    /// True when the real token ending at `end` was a lexical error token.
-    pub fn is_error_end(&self, end: usize) -> bool {
-        u32::try_from(end).is_ok_and(|e| self.error_ends.binary_search(&e).is_ok())
+    /// The end of the last lexical error token ending at or before `offset`.
+    pub fn error_token_end_before(&self, offset: usize) -> Option<usize> {
+        let i = self.error_ends.partition_point(|&e| e as usize <= offset);
+        i.checked_sub(1)
+            .and_then(|i| self.error_ends.get(i))
+            .map(|&e| e as usize)
+    }
+
+    /// The text being lexed.
+    pub fn source(&self) -> &'s str {
+        self.inner.source()
     }
 
     /// True when an unterminated comment swallowed the rest of the input.
@@ -533,7 +555,15 @@ impl<'s> Lexer<'s> {
 
     fn report(&mut self, err: LexError, start: usize, end: usize) {
         let span = self.span(start, end);
-        let opener = self.span(start, start + if err == LexError::UnterminatedParenComment { 2 } else { 1 });
+        let opener = self.span(
+            start,
+            start
+                + if err == LexError::UnterminatedParenComment {
+                    2
+                } else {
+                    1
+                },
+        );
         if matches!(
             err,
             LexError::UnterminatedBraceComment | LexError::UnterminatedParenComment
@@ -565,14 +595,18 @@ impl<'s> Lexer<'s> {
                     .with_note("comments do not nest; a comment ends at the first `*)`")
                     .with_help("add `*)` where the comment ends")
             }
-            LexError::UnterminatedString => {
-                Diagnostic::error(codes::E0003, "unterminated string")
-                    .with_primary(opener, "this string is never closed on its line")
-                    .with_help("add `\"` at the end of the string (write `\"\"` for a quote inside it)")
+            LexError::UnterminatedString => Diagnostic::error(codes::E0003, "unterminated string")
+                .with_primary(opener, "this string is never closed on its line")
+                .with_help(
+                    "add `\"` at the end of the string (write `\"\"` for a quote inside it)",
+                ),
+            LexError::BadCharLiteral => {
+                Diagnostic::error(codes::E0004, "malformed character literal")
+                    .with_primary(span, "expected one character between `'` and `'`")
+                    .with_help(
+                        "write a character as `'c'`, a text of several characters as `\"text\"`",
+                    )
             }
-            LexError::BadCharLiteral => Diagnostic::error(codes::E0004, "malformed character literal")
-                .with_primary(span, "expected one character between `'` and `'`")
-                .with_help("write a character as `'c'`, a text of several characters as `\"text\"`"),
             LexError::IntOverflow => Diagnostic::error(codes::E0005, "integer literal too large")
                 .with_primary(span, "does not fit in 64 bits")
                 .with_note("the largest INT is 9223372036854775807")
@@ -606,10 +640,8 @@ impl<'s> Lexer<'s> {
             }
         }
         let t = self.lookahead.take()?;
-        let end = u32::try_from(t.2).unwrap_or(u32::MAX);
-        self.ends.push(end);
         if t.1 == Token::Error {
-            self.error_ends.push(end);
+            self.error_ends.push(u32::try_from(t.2).unwrap_or(u32::MAX));
         }
         Some(t)
     }
@@ -644,7 +676,12 @@ impl<'s> Lexer<'s> {
     }
 
     /// Turn a raw token read ahead into a parser token (reporting its error, if any).
-    fn finish_raw(&mut self, start: usize, tok: Result<Token<'s>, LexError>, end: usize) -> Spanned<'s> {
+    fn finish_raw(
+        &mut self,
+        start: usize,
+        tok: Result<Token<'s>, LexError>,
+        end: usize,
+    ) -> Spanned<'s> {
         match tok {
             Ok(Token::SpacedAssign) => {
                 let span = self.span(start, end);
@@ -719,7 +756,13 @@ mod tests {
         let (t, d) = lex("PROGRAM program PrOgRaM EndIf move_inc");
         assert_eq!(
             t,
-            vec![Token::Program, Token::Program, Token::Program, Token::EndIf, Token::MoveInc]
+            vec![
+                Token::Program,
+                Token::Program,
+                Token::Program,
+                Token::EndIf,
+                Token::MoveInc
+            ]
         );
         assert!(d.is_empty());
         // not reserved: identifiers
@@ -889,7 +932,10 @@ mod tests {
             ]
         );
         assert_eq!(d.len(), 2);
-        assert!(d.iter().all(|d| d.code == codes::W0001 && d.severity == Severity::Warning));
+        assert!(
+            d.iter()
+                .all(|d| d.code == codes::W0001 && d.severity == Severity::Warning)
+        );
         let fix = d[0].fix.as_ref().map(|f| (f.span, f.replacement.as_str()));
         assert_eq!(fix, Some((Span::new(FileId(0), 5, 8), ":=")));
         // a newline between `:` and `=` is not accepted as `:=`
@@ -963,16 +1009,25 @@ mod tests {
             .collect();
         assert_eq!(
             toks,
-            vec![Token::StartDataList, Token::DataList, Token::Ident("x"), Token::EndDataList]
+            vec![
+                Token::StartDataList,
+                Token::DataList,
+                Token::Ident("x"),
+                Token::EndDataList
+            ]
         );
     }
 
     #[test]
     fn insertions_come_before_the_token_at_their_offset() {
-        let toks: Vec<(usize, Token<'_>, usize)> =
-            Lexer::with_insertions(FileId(0), "a b", Mode::Program, &[(2, Token::Semi), (9, Token::EndIf)])
-                .filter_map(Result::ok)
-                .collect();
+        let toks: Vec<(usize, Token<'_>, usize)> = Lexer::with_insertions(
+            FileId(0),
+            "a b",
+            Mode::Program,
+            &[(2, Token::Semi), (9, Token::EndIf)],
+        )
+        .filter_map(Result::ok)
+        .collect();
         assert_eq!(
             toks,
             vec![

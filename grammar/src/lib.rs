@@ -19,7 +19,14 @@ pub mod lexer;
 mod parser;
 
 lalrpop_util::lalrpop_mod!(
-    #[allow(clippy::all, clippy::pedantic, unused_parens, unused_imports, missing_debug_implementations)]
+    #[allow(
+        clippy::all,
+        clippy::pedantic,
+        clippy::unwrap_in_result, // generated code: lalrpop's invariant-backed unwraps
+        unused_parens,
+        unused_imports,
+        missing_debug_implementations
+    )]
     irl
 );
 

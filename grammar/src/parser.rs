@@ -19,6 +19,9 @@ use crate::lexer::{LexError, Lexer, Mode, Token};
 use irl_diagnostics::{Diagnostic, FileId, Span};
 use lalrpop_util::{ErrorRecovery, ParseError};
 
+/// The deepest expression nesting the parser builds (see [`State::expr`]).
+pub const MAX_EXPR_DEPTH: u16 = 1000;
+
 /// How many tokens the parser may insert to repair fatal errors in one file.
 pub const MAX_REPAIRS: usize = 16;
 
@@ -57,6 +60,38 @@ pub enum DeclPiece {
     Error(Span),
 }
 
+/// An identifier as the parser carries it (a slice and its offsets: no allocation, and
+/// small, which keeps the parser's symbol stack cheap to move).
+#[derive(Clone, Copy, Debug)]
+pub struct Name<'s> {
+    text: &'s str,
+    start: u32,
+    end: u32,
+}
+
+impl<'s> Name<'s> {
+    /// The identifier `text` at `l..r`.
+    pub fn new(text: &'s str, l: usize, r: usize) -> Name<'s> {
+        let clamp = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
+        Name {
+            text,
+            start: clamp(l),
+            end: clamp(r),
+        }
+    }
+}
+
+/// The parts of a motion after `MOVE [INC]`: kind, via point, target, parameters.
+pub type MoveBody = (MotionKind, Option<Expr>, Expr, Vec<MotionParam>);
+
+/// A boxed statement whose span the enclosing grammar rule fills in.
+pub fn stmt(kind: StmtKind) -> Box<Stmt> {
+    Box::new(Stmt {
+        kind,
+        span: Span::point(FileId(0), 0),
+    })
+}
+
 /// Recovered parse errors, as lalrpop hands them to `!` actions.
 pub type Recovered<'s> = ErrorRecovery<usize, Token<'s>, LexError>;
 
@@ -65,6 +100,10 @@ pub type Recovered<'s> = ErrorRecovery<usize, Token<'s>, LexError>;
 pub struct State<'s> {
     file: FileId,
     next_expr: u32,
+    /// Nesting depth of each expression so far, by id (bounded by [`MAX_EXPR_DEPTH`]).
+    depths: Vec<u16>,
+    /// The too-deep nesting was reported (once per file).
+    reported_depth: bool,
     /// Errors recovered by `!`, converted to diagnostics after the parse.
     pub recovered: Vec<Recovered<'s>>,
     /// Where text after the end of the file's construct starts and ends.
@@ -79,6 +118,8 @@ impl<'s> State<'s> {
         State {
             file,
             next_expr: 0,
+            depths: Vec::new(),
+            reported_depth: false,
             recovered: Vec::new(),
             trailing: None,
             diagnostics: Vec::new(),
@@ -95,28 +136,64 @@ impl<'s> State<'s> {
         Ident::new(s, self.span(l, r))
     }
 
-    /// A new expression with the next id.
-    pub fn expr(&mut self, kind: ExprKind, l: usize, r: usize) -> Expr {
+    /// The AST identifier of a parsed name.
+    pub fn name(&self, n: Name<'_>) -> Ident {
+        Ident::new(n.text, self.span(n.start as usize, n.end as usize))
+    }
+
+    /// A new (boxed) expression with the next id. An expression nested deeper than
+    /// [`MAX_EXPR_DEPTH`] becomes an error node (reported once), so later phases that
+    /// recurse over the tree (and dropping it) never exhaust the stack.
+    pub fn expr(&mut self, kind: ExprKind, l: usize, r: usize) -> Box<Expr> {
+        let depth_of = |e: &Expr| self.depths.get(e.id.index()).copied().unwrap_or(0);
+        let inner = match &kind {
+            ExprKind::Field { base, .. } => depth_of(base),
+            ExprKind::Index { base, indices } => {
+                indices.iter().map(depth_of).fold(depth_of(base), u16::max)
+            }
+            ExprKind::Call { args, .. } | ExprKind::Aggregate(args) => {
+                args.iter().map(depth_of).max().unwrap_or(0)
+            }
+            ExprKind::Unary { operand, .. } | ExprKind::Paren(operand) => depth_of(operand),
+            ExprKind::Binary { lhs, rhs, .. } => depth_of(lhs).max(depth_of(rhs)),
+            _ => 0,
+        };
+        let (kind, depth) = if inner >= MAX_EXPR_DEPTH {
+            if !self.reported_depth {
+                self.reported_depth = true;
+                self.diagnostics.push(
+                    Diagnostic::error(codes::E0016, "expression nested too deeply")
+                        .with_primary(
+                            self.span(l, r),
+                            format!("more than {MAX_EXPR_DEPTH} levels"),
+                        )
+                        .with_help("split the expression with intermediate variables"),
+                );
+            }
+            (ExprKind::Error, 1)
+        } else {
+            (kind, inner + 1)
+        };
         let id = ExprId(self.next_expr);
         self.next_expr = self.next_expr.saturating_add(1);
-        Expr {
+        self.depths.push(depth);
+        Box::new(Expr {
             id,
             kind,
             span: self.span(l, r),
-        }
+        })
     }
 
     /// `a op b` at `l..r`.
-    pub fn binary(&mut self, op: BinaryOp, a: Expr, b: Expr, l: usize, r: usize) -> Expr {
-        self.expr(
-            ExprKind::Binary {
-                op,
-                lhs: Box::new(a),
-                rhs: Box::new(b),
-            },
-            l,
-            r,
-        )
+    pub fn binary(
+        &mut self,
+        op: BinaryOp,
+        a: Box<Expr>,
+        b: Box<Expr>,
+        l: usize,
+        r: usize,
+    ) -> Box<Expr> {
+        self.expr(ExprKind::Binary { op, lhs: a, rhs: b }, l, r)
     }
 
     /// Keep a recovered error for reporting.
@@ -138,11 +215,7 @@ impl<'s> State<'s> {
             self.diagnostics.push(
                 Diagnostic::error(codes::E0015, "a character label cannot be negated")
                     .with_primary(span, format!("`-` before the character `'{c}'`"))
-                    .with_fix(
-                        "remove the `-`",
-                        span,
-                        format!("'{}'", c.escape_debug()),
-                    ),
+                    .with_fix("remove the `-`", span, format!("'{}'", c.escape_debug())),
             );
         }
         CaseConst {
@@ -153,11 +226,7 @@ impl<'s> State<'s> {
     }
 
     /// A motion statement from its parts.
-    pub fn motion(
-        &mut self,
-        incremental: bool,
-        (kind, via, target, params): (MotionKind, Option<Expr>, Expr, Vec<MotionParam>),
-    ) -> MoveStmt {
+    pub fn motion(&mut self, incremental: bool, (kind, via, target, params): MoveBody) -> MoveStmt {
         MoveStmt {
             incremental,
             kind,
@@ -168,17 +237,16 @@ impl<'s> State<'s> {
     }
 
     /// `MOVE word kind …`: `word` must be `INC`.
-    pub fn motion_with_word(
-        &mut self,
-        word: Ident,
-        body: (MotionKind, Option<Expr>, Expr, Vec<MotionParam>),
-    ) -> MoveStmt {
+    pub fn motion_with_word(&mut self, word: Ident, body: MoveBody) -> MoveStmt {
         let inc = word.is("INC");
         if !inc {
             self.diagnostics.push(
                 Diagnostic::error(
                     codes::E0014,
-                    format!("expected `INC`, `PTP`, `LIN` or `CIRCLE`, found `{}`", word.name),
+                    format!(
+                        "expected `INC`, `PTP`, `LIN` or `CIRCLE`, found `{}`",
+                        word.name
+                    ),
                 )
                 .with_primary(word.span, "not a motion keyword")
                 .with_note("a motion is `MOVE [INC] PTP|LIN|CIRCLE target [parameters] ;`"),
@@ -325,7 +393,9 @@ const REPAIR_TOKENS: &[(&str, Token<'static>)] = &[
 /// Where a fatal error happened (the end of the file for an unexpected end).
 fn error_position(err: &ParseError<usize, Token<'_>, LexError>, eof: usize) -> usize {
     match err {
-        ParseError::UnrecognizedToken { token: (l, _, _), .. }
+        ParseError::UnrecognizedToken {
+            token: (l, _, _), ..
+        }
         | ParseError::ExtraToken { token: (l, _, _) } => *l,
         ParseError::InvalidToken { location } => *location,
         ParseError::UnrecognizedEof { .. } | ParseError::User { .. } => eof,
@@ -358,22 +428,29 @@ pub fn parse_file(file: FileId, src: &str, mode: Mode) -> (Option<ParsedFile>, V
         let mut lexer = Lexer::with_insertions(file, src, mode, &insertions);
         let mut st = State::new(file);
         let result = parser.parse(&mut st, &mut lexer);
-        let mut diags = std::mem::take(&mut lexer.diagnostics);
-        for e in &st.recovered {
-            diags.extend(errors::parse_error(file, src, &e.error, &lexer));
-        }
-        diags.append(&mut st.diagnostics);
-        if let Some(span) = st.trailing {
-            diags.push(errors::trailing_text(span, mode));
-        }
+        // The diagnostics of the pass that ends the loop (earlier passes only differ by
+        // the fatal error they hit, which `repair_diags` keeps).
+        let finish = |lexer: &mut Lexer<'_>, st: &mut State<'_>, repair_diags: Vec<Diagnostic>| {
+            let mut diags = std::mem::take(&mut lexer.diagnostics);
+            for e in &st.recovered {
+                diags.extend(errors::parse_error(file, src, &e.error, lexer));
+            }
+            diags.append(&mut st.diagnostics);
+            if let Some(span) = st.trailing {
+                diags.push(errors::trailing_text(span, mode));
+            }
+            diags.extend(repair_diags);
+            sort(&mut diags);
+            diags
+        };
         match result {
-            Ok(mut parsed) => {
+            Ok(parsed) => {
+                let mut parsed = *parsed;
                 match &mut parsed {
                     ParsedFile::Program(p) => p.expr_count = st.next_expr,
                     ParsedFile::DataList(d) => d.expr_count = st.next_expr,
                 }
-                diags.extend(repair_diags);
-                sort(&mut diags);
+                let diags = finish(&mut lexer, &mut st, repair_diags);
                 return (Some(parsed), diags);
             }
             Err(err) => {
@@ -391,15 +468,11 @@ pub fn parse_file(file: FileId, src: &str, mode: Mode) -> (Option<ParsedFile>, V
                     repair_diags.extend(errors::parse_error(file, src, &err, &lexer));
                 }
                 match fix {
-                    Some(tok) => {
-                        // Stable: a later repair at the same place goes after the earlier one.
-                        // A fatal error means `!` recovery already skipped to the end of
-                        // the file, so the missing closer goes there, after the earlier ones.
-                        insertions.push((src.len(), tok));
-                    }
+                    // A fatal error means `!` recovery already skipped to the end of the
+                    // file, so the missing closer goes there, after the earlier ones.
+                    Some(tok) => insertions.push((src.len(), tok)),
                     None => {
-                        diags.extend(repair_diags);
-                        sort(&mut diags);
+                        let diags = finish(&mut lexer, &mut st, repair_diags);
                         return (None, diags);
                     }
                 }

@@ -27,7 +27,10 @@ fn every_code_has_a_page_with_the_right_title() {
         let path = dir.join(format!("{code}.md"));
         let page = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("{code}: no page {}: {e}", path.display()));
-        assert!(page.starts_with(&format!("# {code}: ")), "{code}: bad title");
+        assert!(
+            page.starts_with(&format!("# {code}: ")),
+            "{code}: bad title"
+        );
         assert!(page.contains("## Fix"), "{code}: no fix section");
         assert!(in_syntax_range(code.as_str()), "{code} outside E00xx/W00xx");
     }

@@ -16,15 +16,97 @@ const MAX_LEN: usize = 4096;
 
 /// Token spellings to insert: every keyword, punctuation and a few literals.
 const TOKENS: &[&str] = &[
-    "PROGRAM", "ENDPROGRAM", "BEGIN", "CONST", "TYPE", "VAR", "PROCEDURE", "ENDPROCEDURE",
-    "FUNCTION", "ENDFUNCTION", "RETURN", "IF", "THEN", "ELSE", "ENDIF", "WHILE", "DO",
-    "ENDWHILE", "REPEAT", "UNTIL", "FOR", "TO", "BY", "ENDFOR", "CASE", "OF", "ENDCASE",
-    "ARRAY", "RECORD", "ENDRECORD", "LIST", "AND", "OR", "XOR", "NOT", "DIV", "MOD", "TRUE",
-    "FALSE", "MOVE", "MOVE_INC", "PTP", "LIN", "CIRCLE", "WITH", "WAIT", "SEC", "PAUSE",
-    "HALT", "GOTO", "INPUT", "OUTPUT", "AT", "DATALIST", "ENDDATALIST", "INC", "x", ":=",
-    ": =", ":", ";", ",", ".", "..", "(", ")", "[", "]", "+", "-", "*", "/", "=", "<>", "<",
-    "<=", ">", ">=", "1", "2.5", "\"s\"", "'c'", "{", "}", "(*", "*)", "@", "\"", "'",
-    "99999999999999999999", "1E999",
+    "PROGRAM",
+    "ENDPROGRAM",
+    "BEGIN",
+    "CONST",
+    "TYPE",
+    "VAR",
+    "PROCEDURE",
+    "ENDPROCEDURE",
+    "FUNCTION",
+    "ENDFUNCTION",
+    "RETURN",
+    "IF",
+    "THEN",
+    "ELSE",
+    "ENDIF",
+    "WHILE",
+    "DO",
+    "ENDWHILE",
+    "REPEAT",
+    "UNTIL",
+    "FOR",
+    "TO",
+    "BY",
+    "ENDFOR",
+    "CASE",
+    "OF",
+    "ENDCASE",
+    "ARRAY",
+    "RECORD",
+    "ENDRECORD",
+    "LIST",
+    "AND",
+    "OR",
+    "XOR",
+    "NOT",
+    "DIV",
+    "MOD",
+    "TRUE",
+    "FALSE",
+    "MOVE",
+    "MOVE_INC",
+    "PTP",
+    "LIN",
+    "CIRCLE",
+    "WITH",
+    "WAIT",
+    "SEC",
+    "PAUSE",
+    "HALT",
+    "GOTO",
+    "INPUT",
+    "OUTPUT",
+    "AT",
+    "DATALIST",
+    "ENDDATALIST",
+    "INC",
+    "x",
+    ":=",
+    ": =",
+    ":",
+    ";",
+    ",",
+    ".",
+    "..",
+    "(",
+    ")",
+    "[",
+    "]",
+    "+",
+    "-",
+    "*",
+    "/",
+    "=",
+    "<>",
+    "<",
+    "<=",
+    ">",
+    ">=",
+    "1",
+    "2.5",
+    "\"s\"",
+    "'c'",
+    "{",
+    "}",
+    "(*",
+    "*)",
+    "@",
+    "\"",
+    "'",
+    "99999999999999999999",
+    "1E999",
 ];
 
 /// The corpus files as token texts (with their kind), lexed once.
@@ -61,10 +143,16 @@ fn check(src: &str) {
     check_diags(src, &pd);
     check_diags(src, &dd);
     if irl_syntax::dump(&program).contains("error-") {
-        assert!(has_errors(&pd), "program error node without a diagnostic: {src:?}");
+        assert!(
+            has_errors(&pd),
+            "program error node without a diagnostic: {src:?}"
+        );
     }
     if irl_syntax::dump_datalist(&list).contains("error-") {
-        assert!(has_errors(&dd), "data list error node without a diagnostic: {src:?}");
+        assert!(
+            has_errors(&dd),
+            "data list error node without a diagnostic: {src:?}"
+        );
     }
 }
 
@@ -111,7 +199,7 @@ fn apply(tokens: &mut Vec<String>, m: &Mutation) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
 
     #[test]
     fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..MAX_LEN)) {

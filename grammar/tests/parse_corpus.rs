@@ -18,7 +18,7 @@ fn corpus_files_parse_cleanly_and_match_snapshots() {
             .to_owned();
         let src = std::fs::read_to_string(&path).expect("corpus files are UTF-8 text");
         let mut map = SourceMap::new();
-        let file = map.add(format!("{name}"), src.clone());
+        let file = map.add(name.clone(), src.clone());
         let is_datalist = path.extension().is_some_and(|e| e == "irld");
         let (tree, diags) = if is_datalist {
             let (d, diags) = irl_syntax::parse_datalist(file, &src);

@@ -51,7 +51,10 @@ fn parse(src: &str) -> String {
 #[test]
 fn multiplicative_binds_tighter_than_additive() {
     assert_eq!(parse("1 + 2 * 3"), "(1 + (2 * 3))");
-    assert_eq!(parse("a - b / c DIV d MOD e"), "(a - (((b / c) DIV d) MOD e))");
+    assert_eq!(
+        parse("a - b / c DIV d MOD e"),
+        "(a - (((b / c) DIV d) MOD e))"
+    );
     assert_eq!(parse("(1 + 2) * 3"), "((1 + 2) * 3)");
 }
 
@@ -77,7 +80,10 @@ fn unary_binds_tightest() {
 #[test]
 fn comparisons_bind_tighter_than_boolean_operators() {
     assert_eq!(parse("a <> b AND c <> d"), "((a <> b) AND (c <> d))");
-    assert_eq!(parse("a + 1 < b * 2 OR c = d"), "(((a + 1) < (b * 2)) OR (c = d))");
+    assert_eq!(
+        parse("a + 1 < b * 2 OR c = d"),
+        "(((a + 1) < (b * 2)) OR (c = d))"
+    );
     assert_eq!(parse("a <= b XOR c >= d"), "((a <= b) XOR (c >= d))");
 }
 
@@ -90,10 +96,8 @@ fn and_binds_tighter_than_xor_tighter_than_or() {
 
 #[test]
 fn comparisons_do_not_chain() {
-    let (_, diags) = irl_syntax::parse_program(
-        FileId(0),
-        "PROGRAM t; BEGIN x := 1 < a < 3; ENDPROGRAM",
-    );
+    let (_, diags) =
+        irl_syntax::parse_program(FileId(0), "PROGRAM t; BEGIN x := 1 < a < 3; ENDPROGRAM");
     assert_eq!(diags.len(), 1, "{diags:#?}");
     assert_eq!(diags[0].code, irl_syntax::codes::E0010);
 }

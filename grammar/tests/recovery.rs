@@ -21,12 +21,13 @@ fn a_bad_statement_becomes_an_error_node_and_parsing_goes_on() {
     let (p, d, _) = parse("PROGRAM t; BEGIN a := ; b := 2; ENDPROGRAM");
     assert_eq!(codes_of(&d), vec!["E0010"]);
     assert!(matches!(p.body[0].kind, StmtKind::Error));
-    assert!(matches!(p.body[1].kind, StmtKind::Empty | StmtKind::Assign { .. }));
-    assert!(
-        p.body
-            .iter()
-            .any(|s| matches!(&s.kind, StmtKind::Assign { value, .. } if value.kind == ExprKind::Int(2)))
-    );
+    assert!(matches!(
+        p.body[1].kind,
+        StmtKind::Empty | StmtKind::Assign { .. }
+    ));
+    assert!(p.body.iter().any(
+        |s| matches!(&s.kind, StmtKind::Assign { value, .. } if value.kind == ExprKind::Int(2))
+    ));
 }
 
 #[test]
@@ -36,7 +37,10 @@ fn missing_semicolon_points_after_the_previous_token_with_a_fix() {
     assert_eq!(d.len(), 1, "{}", render::human(&map, &d, false));
     assert_eq!(d[0].message, "expected `;`, found `ENDIF`");
     let halt_end = src.find("HALT").map(|i| i + 4).unwrap_or_default();
-    let fix = d[0].fix.as_ref().map(|f| (f.span.start as usize, f.replacement.as_str()));
+    let fix = d[0]
+        .fix
+        .as_ref()
+        .map(|f| (f.span.start as usize, f.replacement.as_str()));
     assert_eq!(fix, Some((halt_end, ";")));
 }
 
@@ -51,7 +55,12 @@ fn missing_endif_is_reported_once_and_names_the_closer() {
 #[test]
 fn truncated_file_reports_one_end_of_file_error_and_keeps_the_tree() {
     let (p, d, map) = parse("PROGRAM t;\nVAR INT : n;\nBEGIN\n  WHILE n < 3 DO\n    n := n + 1;\n");
-    assert_eq!(codes_of(&d), vec!["E0011"], "{}", render::human(&map, &d, false));
+    assert_eq!(
+        codes_of(&d),
+        vec!["E0011"],
+        "{}",
+        render::human(&map, &d, false)
+    );
     assert_eq!(p.decls.len(), 1);
     match p.body.first().map(|s| &s.kind) {
         Some(StmtKind::While { body, .. }) => assert_eq!(body.len(), 1),
@@ -89,7 +98,11 @@ fn bad_declaration_is_skipped_and_later_ones_kept() {
             Decl::Var(s) => Some(s),
             _ => None,
         })
-        .flat_map(|s| s.groups.iter().flat_map(|g| g.items.iter().map(|i| i.name.name.as_str())))
+        .flat_map(|s| {
+            s.groups
+                .iter()
+                .flat_map(|g| g.items.iter().map(|i| i.name.name.as_str()))
+        })
         .collect();
     assert_eq!(names, vec!["r"]);
 }
@@ -97,12 +110,15 @@ fn bad_declaration_is_skipped_and_later_ones_kept() {
 #[test]
 fn invalid_characters_are_reported_by_the_lexer_only() {
     let (p, d, map) = parse("PROGRAM t; BEGIN x := 1 ? 2; y := §; ENDPROGRAM");
-    assert_eq!(codes_of(&d), vec!["E0001", "E0001"], "{}", render::human(&map, &d, false));
-    assert!(
-        p.body
-            .iter()
-            .any(|s| matches!(&s.kind, StmtKind::Assign { value, .. } if value.kind == ExprKind::Error))
+    assert_eq!(
+        codes_of(&d),
+        vec!["E0001", "E0001"],
+        "{}",
+        render::human(&map, &d, false)
     );
+    assert!(p.body.iter().any(
+        |s| matches!(&s.kind, StmtKind::Assign { value, .. } if value.kind == ExprKind::Error)
+    ));
 }
 
 #[test]
@@ -145,7 +161,10 @@ fn seed_program_parses_with_only_the_spaced_assignment_warnings() {
     let (p, d, _) = parse(src);
     assert_eq!(codes_of(&d), vec!["W0001"; 4]);
     assert_eq!(p.name.name, "p_a_p");
-    assert!(d.iter().all(|d| d.fix.as_ref().is_some_and(|f| f.replacement == ":=")));
+    assert!(
+        d.iter()
+            .all(|d| d.fix.as_ref().is_some_and(|f| f.replacement == ":="))
+    );
 }
 
 #[test]
@@ -155,8 +174,36 @@ fn datalist_recovers_per_group() {
     assert_eq!(codes_of(&d), vec!["E0010"]);
     assert_eq!(list.name.name, "d");
     assert!(list.groups.iter().any(|g| g.ty == GroupType::Error));
-    assert!(list.groups.iter().any(|g| g.items.iter().any(|i| i.name.name == "b")));
+    assert!(
+        list.groups
+            .iter()
+            .any(|g| g.items.iter().any(|i| i.name.name == "b"))
+    );
     // a program is not a data list
     let (_, d) = irl_syntax::parse_datalist(FileId(0), "PROGRAM p; BEGIN ENDPROGRAM");
     assert!(has_errors(&d));
+}
+
+#[test]
+fn deep_nesting_is_cut_off_with_one_error() {
+    // 100,000 levels: without the depth limit, dropping or printing the tree would
+    // exhaust the stack.
+    let depth = 100_000;
+    let src = format!(
+        "PROGRAM t; BEGIN x := {}1{}; y := {}1; ENDPROGRAM",
+        "(".repeat(depth),
+        ")".repeat(depth),
+        "- ".repeat(depth)
+    );
+    let (p, d, _) = parse(&src);
+    assert_eq!(codes_of(&d), vec!["E0016"]);
+    assert_eq!(p.body.len(), 2);
+    assert!(!irl_syntax::dump(&p).is_empty());
+}
+
+#[test]
+fn deeply_nested_truncated_blocks_give_up_quietly() {
+    let src = format!("PROGRAM t; BEGIN {}", "IF a THEN ".repeat(200));
+    let (_, d, _) = parse(&src);
+    assert_eq!(codes_of(&d), vec!["E0011"]);
 }

@@ -70,7 +70,12 @@ fn several_independent_errors_are_each_reported_once() {
         .collect();
     // One error per broken statement: lines 6, 8, 12 (the missing `;` is reported at the
     // end of line 12), 14 and 15; nothing else.
-    assert_eq!(lines, vec![6, 8, 12, 14, 15], "{}", render::human(&map, &diags, false));
+    assert_eq!(
+        lines,
+        vec![6, 8, 12, 14, 15],
+        "{}",
+        render::human(&map, &diags, false)
+    );
     // The good statements around the errors are still in the tree.
     let dump = irl_syntax::dump(&program);
     assert!(dump.contains("halt"), "{dump}");
