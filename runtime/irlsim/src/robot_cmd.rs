@@ -29,8 +29,6 @@ pub const E3124: Code = Code("E3124");
 /// The command needs data the robot does not have (dynamics of a kinematics-only robot).
 pub const E3125: Code = Code("E3125");
 
-pub const CODES: &[Code] = &[E3120, E3121, E3122, E3123, E3124, E3125];
-
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RobotCommand {
     /// Joints, limits, mass and the solvers available.
@@ -128,9 +126,12 @@ fn resolve(spec: &str, tool_link: Option<&str>, r: &mut Run) -> Option<Robot> {
     if !path.exists() {
         let arg = r.map.add("<ROBOT>", spec.to_string());
         r.fail(
-            Diagnostic::error(E3120, format!("unknown robot `{spec}`: not a library robot and no such file"))
-                .with_primary(Span::new(arg, 0, spec.len()), "this robot")
-                .with_help(format!("library robots: {}", library::NAMES.join(", "))),
+            Diagnostic::error(
+                E3120,
+                format!("unknown robot `{spec}`: not a library robot and no such file"),
+            )
+            .with_primary(Span::new(arg, 0, spec.len()), "this robot")
+            .with_help(format!("library robots: {}", library::NAMES.join(", "))),
         )?;
     }
     let text = match std::fs::read_to_string(path) {
@@ -145,7 +146,9 @@ fn resolve(spec: &str, tool_link: Option<&str>, r: &mut Run) -> Option<Robot> {
         }
     };
     let file = r.map.add(spec, text);
-    let is_urdf = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    let is_urdf = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
     let loaded = if is_urdf {
         load_urdf(
             &r.map,
@@ -196,9 +199,12 @@ fn vector(flag: &str, text: Option<&str>, len: usize, r: &mut Run) -> Option<Vec
         let s = Span::new(file, 0, text.len());
         return r
             .fail(
-                Diagnostic::error(E3123, format!("{flag} has {} values; this robot needs {len}", out.len()))
-                    .with_primary(s, format!("{} values", out.len()))
-                    .with_help(format!("give one value per joint ({len})")),
+                Diagnostic::error(
+                    E3123,
+                    format!("{flag} has {} values; this robot needs {len}", out.len()),
+                )
+                .with_primary(s, format!("{} values", out.len()))
+                .with_help(format!("give one value per joint ({len})")),
             )
             .map(|_| Vec::new());
     }
@@ -243,7 +249,11 @@ fn needs_dynamics(robot: &Robot, what: &str, r: &mut Run) -> Option<()> {
 }
 
 fn rows(m: impl Fn(usize, usize) -> f64, nr: usize, nc: usize) -> Value {
-    Value::Array((0..nr).map(|r| Value::Array((0..nc).map(|c| json!(m(r, c))).collect())).collect())
+    Value::Array(
+        (0..nr)
+            .map(|r| Value::Array((0..nc).map(|c| json!(m(r, c))).collect()))
+            .collect(),
+    )
 }
 
 fn numerics_error(e: irl_robotics::RoboticsError, r: &mut Run) -> Option<Value> {
@@ -279,7 +289,9 @@ fn execute(args: &RobotArgs, r: &mut Run) -> Option<Value> {
         RobotCommand::Ik => {
             let target = pose_arg(args.pose.as_deref(), r)?;
             match ik::solve_all(&robot, &target, &q, 16) {
-                Ok(s) => json!({ "solutions": s, "solver": if ik::opw::OpwSolver::new(&robot).is_ok() { "opw" } else { "levenberg-marquardt" } }),
+                Ok(s) => {
+                    json!({ "solutions": s, "solver": if ik::opw::OpwSolver::new(&robot).is_ok() { "opw" } else { "levenberg-marquardt" } })
+                }
                 Err(e) => return numerics_error(e, r),
             }
         }
@@ -361,7 +373,10 @@ fn text_output(v: &Value) -> String {
             Value::Array(items) if items.iter().all(|i| i.is_array()) && k != "joints" => {
                 s.push_str(&format!("{k} =\n"));
                 for row in items {
-                    let cells: Vec<String> = row.as_array().map(|r| r.iter().map(fmt_num).collect()).unwrap_or_default();
+                    let cells: Vec<String> = row
+                        .as_array()
+                        .map(|r| r.iter().map(fmt_num).collect())
+                        .unwrap_or_default();
                     s.push_str(&format!("  {}\n", cells.join(" ")));
                 }
             }

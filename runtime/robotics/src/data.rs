@@ -75,13 +75,29 @@ impl Data {
     }
 
     /// Check that `data` was made for `robot` and that `v` has one entry per joint.
-    pub(crate) fn check(&self, robot: &Robot, what: &'static str, v: &[f64]) -> Result<(), RoboticsError> {
+    pub(crate) fn check(
+        &self,
+        robot: &Robot,
+        what: &'static str,
+        v: &[f64],
+    ) -> Result<(), RoboticsError> {
         if self.dof != robot.dof() {
             return Err(RoboticsError::Dimension {
                 what: "workspace (Data made for another robot)",
                 expected: robot.dof(),
                 got: self.dof,
             });
+        }
+        // The parent-before-child invariant is what makes every recursion index safe; the
+        // fields of Robot are public, so a hand-built model is checked (O(n), a few ns).
+        let well_formed = robot
+            .joints
+            .iter()
+            .enumerate()
+            .all(|(i, j)| j.parent.is_none_or(|p| p < i))
+            && (robot.joints.is_empty() || robot.flange_joint < robot.joints.len());
+        if !well_formed {
+            return Err(RoboticsError::InvalidModel);
         }
         if v.len() != self.dof {
             return Err(RoboticsError::Dimension {

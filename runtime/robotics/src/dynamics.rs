@@ -14,6 +14,10 @@
 //! - an external wrench is the force and moment the environment exerts *on the tool*, at
 //!   the tool origin in world axes; the torques that balance it are `−Jᵀ w`.
 
+// The recursions index several parallel per-joint arrays (joints, q, q̇, and the Data
+// vectors) by the joint number; iterator zips of five or six slices would hide that.
+#![allow(clippy::needless_range_loop)]
+
 use crate::data::Data;
 use crate::error::RoboticsError;
 use crate::kinematics::{forward_kinematics, jacobian_from_fk, joint_transform};
@@ -52,7 +56,14 @@ fn v_cross_s(kind: JointKind, v: &Motion, qd: f64) -> Motion {
     }
 }
 
-fn check3(robot: &Robot, data: &Data, q: &[f64], qd: &[f64], x: &[f64], what: &'static str) -> Result<(), RoboticsError> {
+fn check3(
+    robot: &Robot,
+    data: &Data,
+    q: &[f64],
+    qd: &[f64],
+    x: &[f64],
+    what: &'static str,
+) -> Result<(), RoboticsError> {
     data.check(robot, "q", q)?;
     data.check(robot, "qd", qd)?;
     data.check(robot, what, x)
@@ -85,7 +96,8 @@ fn rnea_impl(robot: &Robot, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64],
             None => (Motion::zero(), a0),
         };
         let v = li.act_inv_motion(&vp) + s_times(joint.kind, qd[i]);
-        let a = li.act_inv_motion(&ap) + s_times(joint.kind, qdd[i]) + v_cross_s(joint.kind, &v, qd[i]);
+        let a =
+            li.act_inv_motion(&ap) + s_times(joint.kind, qdd[i]) + v_cross_s(joint.kind, &v, qd[i]);
         data.v[i] = v;
         data.a[i] = a;
         let iv = joint.inertia.mul_motion(&v);
@@ -115,7 +127,12 @@ pub fn rnea_with_wrench<'d>(
     Ok(&data.tau)
 }
 
-fn subtract_wrench(robot: &Robot, data: &mut Data, q: &[f64], w: &Wrench) -> Result<(), RoboticsError> {
+fn subtract_wrench(
+    robot: &Robot,
+    data: &mut Data,
+    q: &[f64],
+    w: &Wrench,
+) -> Result<(), RoboticsError> {
     if w.force.iter().chain(&w.moment).all(|&x| x == 0.0) {
         return Ok(());
     }
@@ -124,7 +141,9 @@ fn subtract_wrench(robot: &Robot, data: &mut Data, q: &[f64], w: &Wrench) -> Res
     jacobian_from_fk(robot, data);
     for (i, t) in tau.iter().enumerate() {
         let col = data.jacobian.column(i);
-        let jt_w: f64 = (0..3).map(|k| col[k] * w.force[k] + col[k + 3] * w.moment[k]).sum();
+        let jt_w: f64 = (0..3)
+            .map(|k| col[k] * w.force[k] + col[k + 3] * w.moment[k])
+            .sum();
         data.tau[i] = t - jt_w;
     }
     Ok(())
@@ -161,7 +180,11 @@ pub fn inverse_dynamics<'d>(
 }
 
 /// Gravity torques `g(q)`: the torques that hold the arm still.
-pub fn gravity_torques<'d>(robot: &Robot, data: &'d mut Data, q: &[f64]) -> Result<&'d [f64], RoboticsError> {
+pub fn gravity_torques<'d>(
+    robot: &Robot,
+    data: &'d mut Data,
+    q: &[f64],
+) -> Result<&'d [f64], RoboticsError> {
     data.check(robot, "q", q)?;
     let z = std::mem::take(&mut data.zeros);
     rnea_impl(robot, data, q, &z, &z, robot.gravity_in_base());
@@ -201,7 +224,11 @@ pub fn coriolis_torques<'d>(
 
 /// Composite rigid-body algorithm: the joint-space mass matrix `M(q)` (armature on the
 /// diagonal), full and symmetric, in `data.mass`.
-pub fn crba<'d>(robot: &Robot, data: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>, RoboticsError> {
+pub fn crba<'d>(
+    robot: &Robot,
+    data: &'d mut Data,
+    q: &[f64],
+) -> Result<&'d DMatrix<f64>, RoboticsError> {
     data.check(robot, "q", q)?;
     let n = robot.joints.len();
     for i in 0..n {
@@ -235,7 +262,11 @@ pub fn crba<'d>(robot: &Robot, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
 
 /// The mass matrix column by column, `M e_k = RNEA(q, 0, e_k) − g(q)` (the seed's method,
 /// n + 1 RNEA calls); a cross-check for [`crba`].
-pub fn mass_matrix_unit_columns(robot: &Robot, data: &mut Data, q: &[f64]) -> Result<DMatrix<f64>, RoboticsError> {
+pub fn mass_matrix_unit_columns(
+    robot: &Robot,
+    data: &mut Data,
+    q: &[f64],
+) -> Result<DMatrix<f64>, RoboticsError> {
     data.check(robot, "q", q)?;
     let n = robot.dof();
     let zero = vec![0.0; n];
@@ -404,7 +435,12 @@ fn cholesky_solve(l: &DMatrix<f64>, b: &mut [f64]) {
 }
 
 /// Kinetic energy `½ q̇ᵀ M q̇` (armature included).
-pub fn kinetic_energy(robot: &Robot, data: &mut Data, q: &[f64], qd: &[f64]) -> Result<f64, RoboticsError> {
+pub fn kinetic_energy(
+    robot: &Robot,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<f64, RoboticsError> {
     data.check(robot, "qd", qd)?;
     crba(robot, data, q)?;
     let v = nalgebra::DVector::from_column_slice(qd);

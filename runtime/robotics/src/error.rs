@@ -15,6 +15,9 @@ pub enum RoboticsError {
     NotPositiveDefinite,
     /// An input contains NaN or an infinity.
     NotFinite(&'static str),
+    /// A hand-built model breaks an invariant: a joint's parent does not come before it,
+    /// or the flange joint does not exist.
+    InvalidModel,
     /// The analytic solver does not apply to this robot.
     NoAnalyticSolver(String),
 }
@@ -28,8 +31,15 @@ impl fmt::Display for RoboticsError {
                 got,
             } => write!(f, "{what}: expected {expected} values, got {got}"),
             RoboticsError::NotPositiveDefinite => {
-                write!(f, "the mass matrix is not positive definite (links without inertia?)")
+                write!(
+                    f,
+                    "the mass matrix is not positive definite (links without inertia?)"
+                )
             }
+            RoboticsError::InvalidModel => write!(
+                f,
+                "invalid robot model: every joint's parent must come before it and the flange joint must exist"
+            ),
             RoboticsError::NotFinite(what) => write!(f, "{what} contains NaN or infinity"),
             RoboticsError::NoAnalyticSolver(why) => {
                 write!(f, "no analytic inverse kinematics for this robot: {why}")

@@ -106,11 +106,17 @@ pub fn jacobian_from_fk(robot: &Robot, data: &mut Data) {
     data.jacobian.fill(0.0);
     // Walk from the flange joint to the root: only ancestors move the tool.
     let mut k = Some(robot.flange_joint);
+    // At most one step per joint, so a malformed (cyclic) hand-built model cannot hang;
+    // `get` keeps a workspace of another robot from indexing out of bounds.
+    let mut steps = 0;
     while let Some(j) = k {
-        let Some(joint) = robot.joints.get(j) else {
+        steps += 1;
+        let (Some(joint), Some(m)) = (robot.joints.get(j), data.o_m_i.get(j)) else {
             break;
         };
-        let m = &data.o_m_i[j];
+        if steps > robot.joints.len() || j >= data.jacobian.ncols() {
+            break;
+        }
         let z: Vec3 = m.rot.column(2).into_owned();
         let (lin, ang) = match joint.kind {
             JointKind::Revolute => (z.cross(&(p_tool - m.trans)), z),

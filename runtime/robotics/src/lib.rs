@@ -31,6 +31,6 @@ pub use model::{DhConvention, DhLink, Joint, JointKind, JointLimits, MassPropert
 pub use spatial::Se3;
 pub mod ik;
 pub mod integrate;
-pub mod robot_file;
 pub mod library;
+pub mod robot_file;
 pub mod urdf;

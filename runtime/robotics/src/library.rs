@@ -22,7 +22,9 @@ const ROBOTS: &[(&str, &str)] = &[
 const UR5_URDF: &str = include_str!("../robots/ur5.urdf");
 
 /// Names of the library robots.
-pub const NAMES: &[&str] = &["puma560", "panda", "stanford", "kr5", "pa10", "irb120", "rv6s", "ur5"];
+pub const NAMES: &[&str] = &[
+    "puma560", "panda", "stanford", "kr5", "pa10", "irb120", "rv6s", "ur5",
+];
 
 /// The robot file text of a library robot (`None` for unknown names; `ur5` is URDF).
 pub fn source_text(name: &str) -> Option<&'static str> {

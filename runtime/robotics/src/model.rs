@@ -343,7 +343,10 @@ impl Robot {
     /// True when joint `j` moves the flange (it is the flange joint or an ancestor).
     pub fn supports_flange(&self, j: usize) -> bool {
         let mut k = Some(self.flange_joint);
-        while let Some(i) = k {
+        for _ in 0..=self.joints.len() {
+            let Some(i) = k else {
+                return false;
+            };
             if i == j {
                 return true;
             }

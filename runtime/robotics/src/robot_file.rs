@@ -181,7 +181,12 @@ impl Checker {
 pub fn load_robot_toml(map: &SourceMap, file: FileId) -> Result<Robot, Vec<Diagnostic>> {
     let text = match map.get(file) {
         Some(f) => f.text(),
-        None => return Err(vec![Diagnostic::error(E3101, "robot file is not in the source map")]),
+        None => {
+            return Err(vec![Diagnostic::error(
+                E3101,
+                "robot file is not in the source map",
+            )]);
+        }
     };
     let parsed: RobotFile = match toml::from_str(text) {
         Ok(p) => p,
@@ -308,7 +313,13 @@ fn joint(ck: &mut Checker, i: usize, js: &Spanned<JointToml>) -> DhLink {
     } else {
         format!("joint `{}`", j.name)
     };
-    for (what, v) in [("d", &j.d), ("a", &j.a), ("alpha", &j.alpha), ("offset", &j.offset), ("theta", &j.theta)] {
+    for (what, v) in [
+        ("d", &j.d),
+        ("a", &j.a),
+        ("alpha", &j.alpha),
+        ("offset", &j.offset),
+        ("theta", &j.theta),
+    ] {
         if let Some(v) = v {
             ck.finite(&format!("{label}: {what}"), &[*v.get_ref()], v.span());
         }
@@ -323,19 +334,31 @@ fn joint(ck: &mut Checker, i: usize, js: &Spanned<JointToml>) -> DhLink {
             ck.finite(&format!("{label}: position limit"), &[f64::NAN], ls.span());
         } else if lower > upper {
             ck.diags.push(
-                Diagnostic::error(E3103, format!("{label}: lower limit {lower} is above upper limit {upper}"))
-                    .with_primary(s, "these limits")
-                    .with_help("swap `lower` and `upper`"),
+                Diagnostic::error(
+                    E3103,
+                    format!("{label}: lower limit {lower} is above upper limit {upper}"),
+                )
+                .with_primary(s, "these limits")
+                .with_help("swap `lower` and `upper`"),
             );
         }
-        for (what, v) in [("velocity", l.velocity), ("acceleration", l.acceleration), ("torque", l.torque)] {
+        for (what, v) in [
+            ("velocity", l.velocity),
+            ("acceleration", l.acceleration),
+            ("torque", l.torque),
+        ] {
             if let Some(x) = v
                 && !(x > 0.0 && x.is_finite())
             {
                 ck.diags.push(
-                    Diagnostic::error(E3103, format!("{label}: {what} limit must be a positive finite number, got {x}"))
-                        .with_primary(s, "these limits")
-                        .with_help(format!("give the maximum joint {what} as a positive number, or leave it out")),
+                    Diagnostic::error(
+                        E3103,
+                        format!("{label}: {what} limit must be a positive finite number, got {x}"),
+                    )
+                    .with_primary(s, "these limits")
+                    .with_help(format!(
+                        "give the maximum joint {what} as a positive number, or leave it out"
+                    )),
                 );
             }
         }
@@ -371,14 +394,17 @@ fn joint(ck: &mut Checker, i: usize, js: &Spanned<JointToml>) -> DhLink {
         Some(fs) => {
             let f = fs.get_ref();
             let s = ck.span(fs.span());
-            if ck.finite(&format!("{label}: friction"), &[f.viscous, f.coulomb[0], f.coulomb[1]], fs.span()) {
-                if f.viscous < 0.0 || f.coulomb[0] < 0.0 || f.coulomb[1] > 0.0 {
-                    ck.diags.push(
-                        Diagnostic::error(E3106, format!("{label}: friction must oppose motion"))
-                            .with_primary(s, "this friction")
-                            .with_help("viscous >= 0, coulomb = [for q̇ > 0 (>= 0), for q̇ < 0 (<= 0)]"),
-                    );
-                }
+            if ck.finite(
+                &format!("{label}: friction"),
+                &[f.viscous, f.coulomb[0], f.coulomb[1]],
+                fs.span(),
+            ) && (f.viscous < 0.0 || f.coulomb[0] < 0.0 || f.coulomb[1] > 0.0)
+            {
+                ck.diags.push(
+                    Diagnostic::error(E3106, format!("{label}: friction must oppose motion"))
+                        .with_primary(s, "this friction")
+                        .with_help("viscous >= 0, coulomb = [for q̇ > 0 (>= 0), for q̇ < 0 (<= 0)]"),
+                );
             }
             Friction {
                 viscous: f.viscous,
@@ -409,7 +435,12 @@ fn num(v: &Option<Spanned<f64>>) -> f64 {
     v.as_ref().map_or(0.0, |x| *x.get_ref())
 }
 
-fn inertial(ck: &mut Checker, label: &str, j: &JointToml, joint_span: std::ops::Range<usize>) -> Option<MassProperties> {
+fn inertial(
+    ck: &mut Checker,
+    label: &str,
+    j: &JointToml,
+    joint_span: std::ops::Range<usize>,
+) -> Option<MassProperties> {
     if j.mass.is_none() && j.com.is_none() && j.inertia.is_none() {
         return None;
     }
@@ -501,7 +532,10 @@ inertia = [0.0, 0.02, 0.02, 0.0, 0.0, 0.0]
 
     #[test]
     fn syntax_error_points_into_the_file() {
-        let (map, r) = load_robot_str("bad.toml", "[robot]\nname = \"x\"\nconvention = \"sideways\"\n");
+        let (map, r) = load_robot_str(
+            "bad.toml",
+            "[robot]\nname = \"x\"\nconvention = \"sideways\"\n",
+        );
         let d = r.err().unwrap_or_default();
         assert_eq!(d.len(), 1);
         assert_eq!(d[0].code, E3101);

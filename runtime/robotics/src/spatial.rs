@@ -557,7 +557,11 @@ pub fn rotation_log(r: &Mat3) -> Vec3 {
     // sin θ · axis from the skew part and cos θ from the trace: atan2 keeps full precision
     // for small angles, where acos of the trace alone loses half the digits (an error of
     // about 1e-8 rad near the identity, which IK convergence tests would see).
-    let v = Vec3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) * 0.5;
+    let v = Vec3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) * 0.5;
     let s = v.norm();
     let c = (r.trace() - 1.0) * 0.5;
     if c > 0.0 || s > 1e-6 {
@@ -675,9 +679,13 @@ mod tests {
     fn rotation_log_is_precise_near_zero_and_right_near_pi() {
         for angle in [1e-9, 1e-5, 0.3, 2.0, 3.1, std::f64::consts::PI - 1e-9] {
             let axis = Vec3::new(0.3, -0.5, 0.8).normalize();
-            let r = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+            let r =
+                nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
             let w = rotation_log(r.matrix());
-            assert!((w - axis * angle).norm() < 1e-12 * angle.max(1.0) + 2e-9 * f64::from(angle > 3.0), "{angle}: {w:?}");
+            assert!(
+                (w - axis * angle).norm() < 1e-12 * angle.max(1.0) + 2e-9 * f64::from(angle > 3.0),
+                "{angle}: {w:?}"
+            );
         }
     }
 

@@ -9,7 +9,7 @@
 //!
 //! Errors are diagnostics with spans into the XML (codes E3110–E3114).
 
-use crate::model::{Frame, Friction, Joint, JointKind, JointLimits, Robot, GRAVITY};
+use crate::model::{Frame, Friction, GRAVITY, Joint, JointKind, JointLimits, Robot};
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 use irl_diagnostics::{Code, Diagnostic, FileId, SourceMap, Span};
 use std::collections::HashMap;
@@ -50,10 +50,16 @@ impl Ctx<'_> {
 
     fn err(&mut self, code: Code, n: roxmltree::Node, msg: String, label: &str) {
         let s = self.span(n);
-        self.diags.push(Diagnostic::error(code, msg).with_primary(s, label));
+        self.diags
+            .push(Diagnostic::error(code, msg).with_primary(s, label));
     }
 
-    fn numbers<const N: usize>(&mut self, n: roxmltree::Node, attr: &str, default: [f64; N]) -> [f64; N] {
+    fn numbers<const N: usize>(
+        &mut self,
+        n: roxmltree::Node,
+        attr: &str,
+        default: [f64; N],
+    ) -> [f64; N] {
         let Some(text) = n.attribute(attr) else {
             return default;
         };
@@ -64,9 +70,12 @@ impl Ctx<'_> {
         if vals.len() != N || vals.iter().any(|v| v.is_none()) {
             let s = self.span(n);
             self.diags.push(
-                Diagnostic::error(E3113, format!("attribute `{attr}` must hold {N} finite number(s), found `{text}`"))
-                    .with_primary(s, "in this element")
-                    .with_help(format!("write {N} numbers separated by spaces")),
+                Diagnostic::error(
+                    E3113,
+                    format!("attribute `{attr}` must hold {N} finite number(s), found `{text}`"),
+                )
+                .with_primary(s, "in this element")
+                .with_help(format!("write {N} numbers separated by spaces")),
             );
             return default;
         }
@@ -84,7 +93,8 @@ impl Ctx<'_> {
 }
 
 fn child<'a, 'i>(n: roxmltree::Node<'a, 'i>, name: &str) -> Option<roxmltree::Node<'a, 'i>> {
-    n.children().find(|c| c.is_element() && c.tag_name().name() == name)
+    n.children()
+        .find(|c| c.is_element() && c.tag_name().name() == name)
 }
 
 fn origin(ctx: &mut Ctx, n: roxmltree::Node) -> Se3 {
@@ -103,7 +113,9 @@ fn link_inertia(ctx: &mut Ctx, link: roxmltree::Node) -> Inertia {
         return Inertia::zero();
     };
     let o = origin(ctx, inertial);
-    let mass = child(inertial, "mass").and_then(|m| ctx.number(m, "value")).unwrap_or(0.0);
+    let mass = child(inertial, "mass")
+        .and_then(|m| ctx.number(m, "value"))
+        .unwrap_or(0.0);
     let mut i = Mat3::zeros();
     if let Some(t) = child(inertial, "inertia") {
         let g = |ctx: &mut Ctx, a: &str| ctx.number(t, a).unwrap_or(0.0);
@@ -138,9 +150,16 @@ struct UJoint<'a, 'i> {
 }
 
 /// Import the URDF registered in `map` as `file`.
-pub fn load_urdf(map: &SourceMap, file: FileId, options: &UrdfOptions) -> Result<Robot, Vec<Diagnostic>> {
+pub fn load_urdf(
+    map: &SourceMap,
+    file: FileId,
+    options: &UrdfOptions,
+) -> Result<Robot, Vec<Diagnostic>> {
     let Some(src) = map.get(file) else {
-        return Err(vec![Diagnostic::error(E3110, "URDF file is not in the source map")]);
+        return Err(vec![Diagnostic::error(
+            E3110,
+            "URDF file is not in the source map",
+        )]);
     };
     let text = src.text();
     let doc = match roxmltree::Document::parse(text) {
@@ -167,35 +186,65 @@ pub fn load_urdf(map: &SourceMap, file: FileId, options: &UrdfOptions) -> Result
     };
     let root_el = doc.root_element();
     if root_el.tag_name().name() != "robot" {
-        ctx.err(E3111, root_el, "the root element of a URDF must be <robot>".into(), "this element");
+        ctx.err(
+            E3111,
+            root_el,
+            "the root element of a URDF must be <robot>".into(),
+            "this element",
+        );
         return Err(ctx.diags);
     }
     let robot_name = root_el.attribute("name").unwrap_or("urdf").to_string();
     let mut links: HashMap<String, roxmltree::Node> = HashMap::new();
     let mut link_order = Vec::new();
-    for l in root_el.children().filter(|c| c.is_element() && c.tag_name().name() == "link") {
+    for l in root_el
+        .children()
+        .filter(|c| c.is_element() && c.tag_name().name() == "link")
+    {
         let Some(name) = l.attribute("name") else {
             ctx.err(E3111, l, "<link> without a `name`".into(), "this link");
             continue;
         };
         if links.insert(name.to_string(), l).is_some() {
-            ctx.err(E3111, l, format!("link `{name}` is defined twice"), "second definition");
+            ctx.err(
+                E3111,
+                l,
+                format!("link `{name}` is defined twice"),
+                "second definition",
+            );
         }
         link_order.push(name.to_string());
     }
     let mut joints = Vec::new();
-    for j in root_el.children().filter(|c| c.is_element() && c.tag_name().name() == "joint") {
+    for j in root_el
+        .children()
+        .filter(|c| c.is_element() && c.tag_name().name() == "joint")
+    {
         let name = j.attribute("name").unwrap_or("").to_string();
         let kind = j.attribute("type").unwrap_or("").to_string();
-        let parent = child(j, "parent").and_then(|p| p.attribute("link")).map(str::to_string);
-        let ch = child(j, "child").and_then(|p| p.attribute("link")).map(str::to_string);
+        let parent = child(j, "parent")
+            .and_then(|p| p.attribute("link"))
+            .map(str::to_string);
+        let ch = child(j, "child")
+            .and_then(|p| p.attribute("link"))
+            .map(str::to_string);
         let (Some(parent), Some(ch)) = (parent, ch) else {
-            ctx.err(E3111, j, format!("joint `{name}` needs <parent link=…> and <child link=…>"), "this joint");
+            ctx.err(
+                E3111,
+                j,
+                format!("joint `{name}` needs <parent link=…> and <child link=…>"),
+                "this joint",
+            );
             continue;
         };
         for l in [&parent, &ch] {
             if !links.contains_key(l) {
-                ctx.err(E3111, j, format!("joint `{name}` names link `{l}`, which is not defined"), "this joint");
+                ctx.err(
+                    E3111,
+                    j,
+                    format!("joint `{name}` names link `{l}`, which is not defined"),
+                    "this joint",
+                );
             }
         }
         match kind.as_str() {
@@ -227,16 +276,32 @@ pub fn load_urdf(map: &SourceMap, file: FileId, options: &UrdfOptions) -> Result
     }
     for j in &joints {
         if parent_count.get(j.child.as_str()).copied().unwrap_or(0) > 1 {
-            ctx.err(E3111, j.node, format!("link `{}` is the child of several joints", j.child), "one of them");
+            ctx.err(
+                E3111,
+                j.node,
+                format!("link `{}` is the child of several joints", j.child),
+                "one of them",
+            );
             return Err(ctx.diags);
         }
     }
-    let roots: Vec<&String> = link_order.iter().filter(|l| !parent_count.contains_key(l.as_str())).collect();
+    let roots: Vec<&String> = link_order
+        .iter()
+        .filter(|l| !parent_count.contains_key(l.as_str()))
+        .collect();
     if roots.len() != 1 {
         let msg = if roots.is_empty() {
             "the URDF has no root link (the joints form a cycle)".to_string()
         } else {
-            format!("the URDF has {} root links ({}); it must be one tree", roots.len(), roots.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "))
+            format!(
+                "the URDF has {} root links ({}); it must be one tree",
+                roots.len(),
+                roots
+                    .iter()
+                    .map(|s| s.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
         };
         ctx.err(E3111, root_el, msg, "in this robot");
         return Err(ctx.diags);
@@ -264,7 +329,9 @@ pub fn load_urdf(map: &SourceMap, file: FileId, options: &UrdfOptions) -> Result
                 let jnode = j.node;
                 let o = origin(&mut ctx, jnode);
                 let child_link = links.get(&j.child).copied();
-                let inertia = child_link.map(|l| link_inertia(&mut ctx, l)).unwrap_or_default();
+                let inertia = child_link
+                    .map(|l| link_inertia(&mut ctx, l))
+                    .unwrap_or_default();
                 if j.kind == "fixed" {
                     let child_pose = parent_pose * o;
                     if let Some(a) = parent_anc
@@ -284,7 +351,12 @@ pub fn load_urdf(map: &SourceMap, file: FileId, options: &UrdfOptions) -> Result
                         .unwrap_or([1.0, 0.0, 0.0]);
                     let axis = Vec3::from(axis_v);
                     if axis.norm() < 1e-12 {
-                        ctx.err(E3111, jnode, format!("joint `{}` has a zero axis", j.name), "this joint");
+                        ctx.err(
+                            E3111,
+                            jnode,
+                            format!("joint `{}` has a zero axis", j.name),
+                            "this joint",
+                        );
                         continue;
                     }
                     let r = align_z(axis.normalize());
@@ -302,7 +374,11 @@ pub fn load_urdf(map: &SourceMap, file: FileId, options: &UrdfOptions) -> Result
                     let idx = model_joints.len();
                     model_joints.push(Joint {
                         name: j.name.clone(),
-                        kind: if j.kind == "prismatic" { JointKind::Prismatic } else { JointKind::Revolute },
+                        kind: if j.kind == "prismatic" {
+                            JointKind::Prismatic
+                        } else {
+                            JointKind::Revolute
+                        },
                         parent: parent_anc,
                         placement,
                         link_frame,
@@ -343,22 +419,31 @@ pub fn load_urdf(map: &SourceMap, file: FileId, options: &UrdfOptions) -> Result
     let Some(&(flange_anc, flange)) = link_home.get(&tool_name) else {
         let s = Span::new(file, root_el.range().start, root_el.range().start + 1);
         return Err(vec![
-            Diagnostic::error(E3114, format!("the URDF has no link `{tool_name}` to carry the tool"))
-                .with_primary(s, "in this robot")
-                .with_help(format!("links: {}", link_order.join(", "))),
+            Diagnostic::error(
+                E3114,
+                format!("the URDF has no link `{tool_name}` to carry the tool"),
+            )
+            .with_primary(s, "in this robot")
+            .with_help(format!("links: {}", link_order.join(", "))),
         ]);
     };
     let Some(flange_joint) = flange_anc else {
         let s = Span::new(file, root_el.range().start, root_el.range().start + 1);
         return Err(vec![
-            Diagnostic::error(E3114, format!("tool link `{tool_name}` does not move with any joint"))
-                .with_primary(s, "in this robot")
-                .with_help("name a link below a revolute or prismatic joint"),
+            Diagnostic::error(
+                E3114,
+                format!("tool link `{tool_name}` does not move with any joint"),
+            )
+            .with_primary(s, "in this robot")
+            .with_help("name a link below a revolute or prismatic joint"),
         ]);
     };
     if model_joints.is_empty() {
         let s = Span::new(file, root_el.range().start, root_el.range().start + 1);
-        return Err(vec![Diagnostic::error(E3111, "the URDF has no movable joint").with_primary(s, "in this robot")]);
+        return Err(vec![
+            Diagnostic::error(E3111, "the URDF has no movable joint")
+                .with_primary(s, "in this robot"),
+        ]);
     }
     Ok(Robot {
         name: robot_name,
@@ -375,7 +460,11 @@ pub fn load_urdf(map: &SourceMap, file: FileId, options: &UrdfOptions) -> Result
 }
 
 /// Import a URDF from text into a fresh source map.
-pub fn load_urdf_str(name: &str, text: &str, options: &UrdfOptions) -> (SourceMap, Result<Robot, Vec<Diagnostic>>) {
+pub fn load_urdf_str(
+    name: &str,
+    text: &str,
+    options: &UrdfOptions,
+) -> (SourceMap, Result<Robot, Vec<Diagnostic>>) {
     let mut map = SourceMap::new();
     let id = map.add(name, text);
     let r = load_urdf(&map, id, options);

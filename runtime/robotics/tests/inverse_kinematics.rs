@@ -14,7 +14,11 @@ fn reference() -> Value {
 }
 
 fn vec(v: &Value) -> Vec<f64> {
-    v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
+    v.as_array()
+        .expect("array")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect()
 }
 
 fn pose(v: &Value) -> Se3 {
@@ -31,7 +35,12 @@ fn reaches(robot: &Robot, q: &[f64], target: &Se3, tol: f64) -> bool {
 
 fn targets(key: &str, cases: &str, tkey: &str) -> Vec<(Vec<f64>, Se3)> {
     let g = reference();
-    g[key][cases].as_array().expect("cases").iter().map(|c| (vec(&c["q"]), pose(&c[tkey]))).collect()
+    g[key][cases]
+        .as_array()
+        .expect("cases")
+        .iter()
+        .map(|c| (vec(&c["q"]), pose(&c[tkey])))
+        .collect()
 }
 
 #[test]
@@ -39,16 +48,30 @@ fn puma560_ik_cases_numerical_and_analytic() {
     let robot = library::robot("puma560").expect("puma");
     let mut ik = NumericalIk::new(&robot);
     let opw = OpwSolver::new(&robot).expect("puma has OPW parameters");
-    for (k, (q_ref, target)) in targets("puma560_rigid", "ik_cases", "T_tool").iter().enumerate() {
+    for (k, (q_ref, target)) in targets("puma560_rigid", "ik_cases", "T_tool")
+        .iter()
+        .enumerate()
+    {
         let out = ik.solve_from(&robot, target, &[0.0; 6]).expect("ik");
         assert!(out.converged, "case {k}: {out:?}");
         assert!(reaches(&robot, &out.q, target, 1e-9) && robot.within_limits(&out.q, 1e-9));
         let all = opw.solve_all(target);
-        assert!(all.iter().all(|q| reaches(&robot, q, target, 1e-9)), "case {k}: a solution misses");
-        let tidy = tidy(&robot, &all.iter().map(|q| q.to_vec()).collect::<Vec<_>>(), q_ref);
+        assert!(
+            all.iter().all(|q| reaches(&robot, q, target, 1e-9)),
+            "case {k}: a solution misses"
+        );
+        let tidy = tidy(
+            &robot,
+            &all.iter().map(|q| q.to_vec()).collect::<Vec<_>>(),
+            q_ref,
+        );
         // The configuration the pose came from is among the solutions, and nearest to it.
         let first = tidy.first().expect("a solution");
-        let d: f64 = first.iter().zip(q_ref).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let d: f64 = first
+            .iter()
+            .zip(q_ref)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         assert!(d < 1e-8, "case {k}: nearest solution is {d} away");
     }
 }
@@ -60,10 +83,20 @@ fn kr5_reachable_poses_numerical_and_analytic() {
     let opw = OpwSolver::new(&robot).expect("kr5 has OPW parameters");
     for (k, (q_ref, target)) in targets("kr5_rtb", "cases", "T_tool").iter().enumerate() {
         let out = ik.solve_from(&robot, target, &[0.0; 6]).expect("ik");
-        assert!(out.converged && reaches(&robot, &out.q, target, 1e-9), "case {k}: {out:?}");
+        assert!(
+            out.converged && reaches(&robot, &out.q, target, 1e-9),
+            "case {k}: {out:?}"
+        );
         let all = solve_all(&robot, target, q_ref, 0).expect("solve_all");
-        assert!(all.iter().all(|q| reaches(&robot, q, target, 1e-9) && robot.within_limits(q, 1e-9)));
-        let d: f64 = all[0].iter().zip(q_ref).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(
+            all.iter()
+                .all(|q| reaches(&robot, q, target, 1e-9) && robot.within_limits(q, 1e-9))
+        );
+        let d: f64 = all[0]
+            .iter()
+            .zip(q_ref)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         assert!(d < 1e-8, "case {k}");
         assert!(opw.solve_all(target).len() >= 2);
     }
@@ -78,10 +111,14 @@ fn analytic_solutions_map_back_for_every_opw_robot() {
         let mut data = Data::new(&robot);
         let mut eight = 0;
         for _ in 0..200 {
-            let q: Vec<f64> = robot.joints.iter().map(|j| {
-                let (lo, hi) = (j.limits.lower.max(-3.0), j.limits.upper.min(3.0));
-                lo + (hi - lo) * rng.next_f64()
-            }).collect();
+            let q: Vec<f64> = robot
+                .joints
+                .iter()
+                .map(|j| {
+                    let (lo, hi) = (j.limits.lower.max(-3.0), j.limits.upper.min(3.0));
+                    lo + (hi - lo) * rng.next_f64()
+                })
+                .collect();
             let target = tool_pose(&robot, &mut data, &q).expect("fk");
             let sols = opw.solve_all(&target);
             assert!(!sols.is_empty(), "{name}: no solution for a reachable pose");
@@ -92,13 +129,18 @@ fn analytic_solutions_map_back_for_every_opw_robot() {
                 eight += 1;
             }
             // The generating configuration is one of them (angles modulo 2π).
-            let found = sols.iter().any(|s| s.iter().zip(&q).all(|(a, b)| {
-                let d = (a - b).rem_euclid(2.0 * std::f64::consts::PI);
-                d.min(2.0 * std::f64::consts::PI - d) < 1e-7
-            }));
+            let found = sols.iter().any(|s| {
+                s.iter().zip(&q).all(|(a, b)| {
+                    let d = (a - b).rem_euclid(2.0 * std::f64::consts::PI);
+                    d.min(2.0 * std::f64::consts::PI - d) < 1e-7
+                })
+            });
             assert!(found, "{name}: q = {q:?} not among {sols:?}");
         }
-        assert!(eight > 50, "{name}: 8 solutions in only {eight} of 200 poses");
+        assert!(
+            eight > 50,
+            "{name}: 8 solutions in only {eight} of 200 poses"
+        );
     }
 }
 
@@ -109,13 +151,24 @@ fn configuration_selects_a_branch() {
     let mut data = Data::new(&robot);
     let q = [0.3, -1.2, 1.9, 0.4, 0.8, -0.5];
     let target = tool_pose(&robot, &mut data, &q).expect("fk");
-    let sols: Vec<Vec<f64>> = opw.solve_all(&target).into_iter().map(|s| s.to_vec()).collect();
+    let sols: Vec<Vec<f64>> = opw
+        .solve_all(&target)
+        .into_iter()
+        .map(|s| s.to_vec())
+        .collect();
     let want = Configuration::of(&opw, &q);
     let pick = select_by_configuration(&opw, &sols, want.status, Some(want.turn)).expect("a match");
-    let d: f64 = pick.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let d: f64 = pick
+        .iter()
+        .zip(&q)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     assert!(d < 1e-9);
     // The eight solutions have eight different statuses.
-    let mut statuses: Vec<u8> = sols.iter().map(|s| Configuration::of(&opw, &<[f64; 6]>::try_from(s.as_slice()).expect("6")).status).collect();
+    let mut statuses: Vec<u8> = sols
+        .iter()
+        .map(|s| Configuration::of(&opw, &<[f64; 6]>::try_from(s.as_slice()).expect("6")).status)
+        .collect();
     statuses.sort_unstable();
     statuses.dedup();
     assert_eq!(statuses.len(), sols.len());
@@ -128,14 +181,26 @@ impl IkSolver for HomeOnly {
     fn name(&self) -> &str {
         "home-only"
     }
-    fn solve(&mut self, robot: &Robot, target: &Se3, _current: &[f64]) -> Result<Vec<Vec<f64>>, RoboticsError> {
+    fn solve(
+        &mut self,
+        robot: &Robot,
+        target: &Se3,
+        _current: &[f64],
+    ) -> Result<Vec<Vec<f64>>, RoboticsError> {
         let home = vec![0.0; robot.dof()];
-        Ok(if reaches(robot, &home, target, 1e-12) { vec![home] } else { Vec::new() })
+        Ok(if reaches(robot, &home, target, 1e-12) {
+            vec![home]
+        } else {
+            Vec::new()
+        })
     }
 }
 
 fn solve_with(solver: &mut dyn IkSolver, robot: &Robot, target: &Se3) -> usize {
-    solver.solve(robot, target, &vec![0.0; robot.dof()]).map(|s| s.len()).unwrap_or(0)
+    solver
+        .solve(robot, target, &vec![0.0; robot.dof()])
+        .map(|s| s.len())
+        .unwrap_or(0)
 }
 
 #[test]
@@ -181,15 +246,47 @@ fn solve_rate_on_10000_random_reachable_poses() {
         let mut solved = 0;
         let start = std::time::Instant::now();
         for _ in 0..n {
-            let q: Vec<f64> = robot.joints.iter().map(|j| j.limits.lower + (j.limits.upper - j.limits.lower) * rng.next_f64()).collect();
+            let q: Vec<f64> = robot
+                .joints
+                .iter()
+                .map(|j| j.limits.lower + (j.limits.upper - j.limits.lower) * rng.next_f64())
+                .collect();
             let target = tool_pose(&robot, &mut data, &q).expect("fk");
             let out = ik.solve_from(&robot, &target, &[0.0; 6]).expect("ik");
-            if out.converged && robot.within_limits(&out.q, 1e-9) && reaches(&robot, &out.q, &target, 1e-9) {
+            if out.converged
+                && robot.within_limits(&out.q, 1e-9)
+                && reaches(&robot, &out.q, &target, 1e-9)
+            {
                 solved += 1;
             }
         }
         let rate = solved as f64 / n as f64;
-        println!("{name}: solve rate {:.2} % ({solved}/{n}), mean {:.1} µs", rate * 100.0, start.elapsed().as_secs_f64() * 1e6 / n as f64);
+        println!(
+            "{name}: solve rate {:.2} % ({solved}/{n}), mean {:.1} µs",
+            rate * 100.0,
+            start.elapsed().as_secs_f64() * 1e6 / n as f64
+        );
         assert!(rate >= 0.995, "{name}: solve rate {rate}");
     }
+}
+
+#[test]
+fn continuous_joints_keep_one_copy_and_limited_ones_get_their_turns() {
+    let mut robot = library::robot("kr5").expect("kr5");
+    // KR5 joint 4 spans ±350°: 0.5 rad and 0.5 − 2π are both inside.
+    let sol = vec![vec![0.1, -1.0, 1.0, 0.5, 0.5, 0.2]];
+    let turns = irl_robotics::ik::expand_within_limits(&robot, &sol, 1e-9);
+    assert_eq!(
+        turns.len(),
+        4,
+        "joints 4 and 6 each have two turns: {turns:?}"
+    );
+    for j in &mut robot.joints {
+        j.limits.lower = f64::NEG_INFINITY;
+        j.limits.upper = f64::INFINITY;
+    }
+    assert_eq!(
+        irl_robotics::ik::expand_within_limits(&robot, &sol, 1e-9).len(),
+        1
+    );
 }

@@ -25,7 +25,10 @@ fn random_vec(n: usize, rng: &mut SplitMix64) -> Vec<f64> {
 }
 
 fn all() -> Vec<Robot> {
-    library::NAMES.iter().map(|n| library::robot(n).expect("library robot")).collect()
+    library::NAMES
+        .iter()
+        .map(|n| library::robot(n).expect("library robot"))
+        .collect()
 }
 
 #[test]
@@ -46,10 +49,20 @@ fn jacobian_matches_finite_differences_of_fk() {
                 let tp = tool_pose(&robot, &mut data, &qp).expect("fk");
                 let tm = tool_pose(&robot, &mut data, &qm).expect("fk");
                 let dv = (tp.trans - tm.trans) / (2.0 * h);
-                let dw = (rotation_log(&(tp.rot * t0.rot.transpose())) - rotation_log(&(tm.rot * t0.rot.transpose()))) / (2.0 * h);
+                let dw = (rotation_log(&(tp.rot * t0.rot.transpose()))
+                    - rotation_log(&(tm.rot * t0.rot.transpose())))
+                    / (2.0 * h);
                 for r in 0..3 {
-                    assert!((j[(r, k)] - dv[r]).abs() < 1e-6, "{} col {k} v{r}", robot.name);
-                    assert!((j[(r + 3, k)] - dw[r]).abs() < 1e-6, "{} col {k} w{r}", robot.name);
+                    assert!(
+                        (j[(r, k)] - dv[r]).abs() < 1e-6,
+                        "{} col {k} v{r}",
+                        robot.name
+                    );
+                    assert!(
+                        (j[(r + 3, k)] - dw[r]).abs() < 1e-6,
+                        "{} col {k} w{r}",
+                        robot.name
+                    );
                 }
             }
             // The tool-frame Jacobian is the base one in tool axes.
@@ -71,23 +84,40 @@ fn dynamic_robots() -> Vec<Robot> {
 fn aba_inverts_rnea_and_matches_cholesky() {
     let mut rng = SplitMix64(12);
     let robots = dynamic_robots();
-    assert!(robots.len() >= 4, "puma560, panda, stanford, ur5 have dynamics");
+    assert!(
+        robots.len() >= 4,
+        "puma560, panda, stanford, ur5 have dynamics"
+    );
     for robot in robots {
         let mut data = Data::new(&robot);
         for _ in 0..10 {
             let q = random_q(&robot, &mut rng);
             let qd = random_vec(robot.dof(), &mut rng);
             let qdd = random_vec(robot.dof(), &mut rng);
-            let tau = rnea(&robot, &mut data, &q, &qd, &qdd).expect("rnea").to_vec();
+            let tau = rnea(&robot, &mut data, &q, &qd, &qdd)
+                .expect("rnea")
+                .to_vec();
             let back = aba(&robot, &mut data, &q, &qd, &tau).expect("aba").to_vec();
-            let chol = forward_dynamics_cholesky(&robot, &mut data, &q, &qd, &tau).expect("chol").to_vec();
+            let chol = forward_dynamics_cholesky(&robot, &mut data, &q, &qd, &tau)
+                .expect("chol")
+                .to_vec();
             for i in 0..robot.dof() {
-                assert!((back[i] - qdd[i]).abs() < 1e-10, "{} aba[{i}] {} vs {}", robot.name, back[i], qdd[i]);
+                assert!(
+                    (back[i] - qdd[i]).abs() < 1e-10,
+                    "{} aba[{i}] {} vs {}",
+                    robot.name,
+                    back[i],
+                    qdd[i]
+                );
                 assert!((chol[i] - qdd[i]).abs() < 1e-10, "{} chol[{i}]", robot.name);
             }
             // With friction: forward_dynamics(inverse_dynamics(q̈)) = q̈ too.
-            let tau_f = inverse_dynamics(&robot, &mut data, &q, &qd, &qdd, None).expect("id").to_vec();
-            let back_f = forward_dynamics(&robot, &mut data, &q, &qd, &tau_f).expect("fd").to_vec();
+            let tau_f = inverse_dynamics(&robot, &mut data, &q, &qd, &qdd, None)
+                .expect("id")
+                .to_vec();
+            let back_f = forward_dynamics(&robot, &mut data, &q, &qd, &tau_f)
+                .expect("fd")
+                .to_vec();
             for i in 0..robot.dof() {
                 assert!((back_f[i] - qdd[i]).abs() < 1e-9, "{} fd[{i}]", robot.name);
             }
@@ -117,8 +147,12 @@ fn nonlinear_effects_split_into_coriolis_and_gravity() {
     let mut data = Data::new(&robot);
     let q = random_q(&robot, &mut rng);
     let qd = random_vec(6, &mut rng);
-    let nle = nonlinear_effects(&robot, &mut data, &q, &qd).expect("nle").to_vec();
-    let c = coriolis_torques(&robot, &mut data, &q, &qd).expect("c").to_vec();
+    let nle = nonlinear_effects(&robot, &mut data, &q, &qd)
+        .expect("nle")
+        .to_vec();
+    let c = coriolis_torques(&robot, &mut data, &q, &qd)
+        .expect("c")
+        .to_vec();
     let g = gravity_torques(&robot, &mut data, &q).expect("g").to_vec();
     for i in 0..6 {
         assert!((nle[i] - c[i] - g[i]).abs() < 1e-12);
@@ -141,10 +175,14 @@ fn tool_wrench_costs_minus_jacobian_transpose() {
         moment: [0.3, 0.2, -0.1],
     };
     let base = rnea(&robot, &mut data, &q, &z, &z).expect("rnea").to_vec();
-    let with = rnea_with_wrench(&robot, &mut data, &q, &z, &z, &w).expect("rnea").to_vec();
+    let with = rnea_with_wrench(&robot, &mut data, &q, &z, &z, &w)
+        .expect("rnea")
+        .to_vec();
     let j = jacobian(&robot, &mut data, &q).expect("jac").clone();
     for i in 0..7 {
-        let jt_w: f64 = (0..3).map(|k| j[(k, i)] * w.force[k] + j[(k + 3, i)] * w.moment[k]).sum();
+        let jt_w: f64 = (0..3)
+            .map(|k| j[(k, i)] * w.force[k] + j[(k + 3, i)] * w.moment[k])
+            .sum();
         assert!((with[i] - (base[i] - jt_w)).abs() < 1e-10);
     }
     // A payload of mass m at the tool is the same as the wrench of its weight.
@@ -160,7 +198,9 @@ fn tool_wrench_costs_minus_jacobian_transpose() {
         force: [0.0, 0.0, -9.81 * m],
         moment: [0.0; 3],
     };
-    let g_wrench = rnea_with_wrench(&robot, &mut data, &q, &z, &z, &weight).expect("rnea").to_vec();
+    let g_wrench = rnea_with_wrench(&robot, &mut data, &q, &z, &z, &weight)
+        .expect("rnea")
+        .to_vec();
     for i in 0..7 {
         assert!((g_loaded[i] - g_wrench[i]).abs() < 1e-10, "joint {i}");
     }
@@ -172,12 +212,22 @@ fn wrong_lengths_are_errors_not_panics() {
     let mut data = Data::new(&robot);
     let short = [0.0; 5];
     let ok = [0.0; 6];
-    assert!(matches!(forward_kinematics(&robot, &mut data, &short), Err(RoboticsError::Dimension { .. })));
+    assert!(matches!(
+        forward_kinematics(&robot, &mut data, &short),
+        Err(RoboticsError::Dimension { .. })
+    ));
     assert!(rnea(&robot, &mut data, &ok, &short, &ok).is_err());
     assert!(aba(&robot, &mut data, &ok, &ok, &short).is_err());
     assert!(crba(&robot, &mut data, &short).is_err());
     let other = library::robot("panda").expect("panda");
     assert!(rnea(&other, &mut data, &[0.0; 7], &[0.0; 7], &[0.0; 7]).is_err());
+    // A hand-built model whose joint names a later parent is refused, not indexed.
+    let mut broken = robot.clone();
+    broken.joints[1].parent = Some(4);
+    assert_eq!(
+        rnea(&broken, &mut data, &ok, &ok, &ok),
+        Err(RoboticsError::InvalidModel)
+    );
     // NaN input gives NaN output, never a panic.
     let nan = [f64::NAN; 6];
     let t = rnea(&robot, &mut data, &nan, &ok, &ok).expect("rnea");
@@ -189,10 +239,14 @@ fn manipulability_vanishes_at_a_singularity() {
     let robot = library::robot("puma560").expect("puma");
     let mut data = Data::new(&robot);
     // q5 = 0 aligns axes 4 and 6: a wrist singularity.
-    let j = jacobian(&robot, &mut data, &[0.1, 0.5, -1.0, 0.3, 0.0, 0.2]).expect("jac").clone();
+    let j = jacobian(&robot, &mut data, &[0.1, 0.5, -1.0, 0.3, 0.0, 0.2])
+        .expect("jac")
+        .clone();
     let s = singularity(&j, 1e-9);
     assert!(s.singular && manipulability(&j) < 1e-12, "{s:?}");
-    let j = jacobian(&robot, &mut data, &[0.1, 0.5, -1.0, 0.3, 0.7, 0.2]).expect("jac").clone();
+    let j = jacobian(&robot, &mut data, &[0.1, 0.5, -1.0, 0.3, 0.7, 0.2])
+        .expect("jac")
+        .clone();
     let s = singularity(&j, 1e-9);
     assert!(!s.singular && manipulability(&j) > 1e-4, "{s:?}");
 }
@@ -216,7 +270,9 @@ fn energy_is_kinetic_plus_potential() {
         let mut qm = q;
         qp[k] += h;
         qm[k] -= h;
-        let dv = (potential_energy(&robot, &mut data, &qp).expect("pe") - potential_energy(&robot, &mut data, &qm).expect("pe")) / (2.0 * h);
+        let dv = (potential_energy(&robot, &mut data, &qp).expect("pe")
+            - potential_energy(&robot, &mut data, &qm).expect("pe"))
+            / (2.0 * h);
         assert!((dv - g[k]).abs() < 1e-6, "joint {k}: {dv} vs {}", g[k]);
     }
 }

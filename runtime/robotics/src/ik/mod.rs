@@ -22,7 +22,12 @@ pub trait IkSolver {
     /// current joints (a seed or the reference for "nearest"). An empty list means no
     /// solution was found. Solutions need not be inside the joint limits or distinct:
     /// [`tidy`] does that.
-    fn solve(&mut self, robot: &Robot, target: &Se3, current: &[f64]) -> Result<Vec<Vec<f64>>, RoboticsError>;
+    fn solve(
+        &mut self,
+        robot: &Robot,
+        target: &Se3,
+        current: &[f64],
+    ) -> Result<Vec<Vec<f64>>, RoboticsError>;
 }
 
 impl IkSolver for opw::OpwSolver {
@@ -30,8 +35,17 @@ impl IkSolver for opw::OpwSolver {
         "opw"
     }
 
-    fn solve(&mut self, _robot: &Robot, target: &Se3, _current: &[f64]) -> Result<Vec<Vec<f64>>, RoboticsError> {
-        Ok(self.solve_all(target).into_iter().map(|q| q.to_vec()).collect())
+    fn solve(
+        &mut self,
+        _robot: &Robot,
+        target: &Se3,
+        _current: &[f64],
+    ) -> Result<Vec<Vec<f64>>, RoboticsError> {
+        Ok(self
+            .solve_all(target)
+            .into_iter()
+            .map(|q| q.to_vec())
+            .collect())
     }
 }
 
@@ -47,6 +61,12 @@ pub fn expand_within_limits(robot: &Robot, solutions: &[Vec<f64>], tol: f64) -> 
         for (j, &q) in robot.joints.iter().zip(s) {
             let mut opts = Vec::new();
             match j.kind {
+                JointKind::Revolute
+                    if !j.limits.lower.is_finite() && !j.limits.upper.is_finite() =>
+                {
+                    // A continuous joint: every turn is the same joint position.
+                    opts.push(q);
+                }
                 JointKind::Revolute => {
                     for k in -2..=2 {
                         let v = q + 2.0 * PI * k as f64;
@@ -86,7 +106,11 @@ pub fn expand_within_limits(robot: &Robot, solutions: &[Vec<f64>], tol: f64) -> 
 
 /// Euclidean joint-space distance.
 pub fn joint_distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// Remove solutions closer than `tol` (max-norm) to an earlier one.
@@ -158,7 +182,12 @@ pub fn select_by_configuration(
 /// Every distinct solution inside the limits, nearest to `current` first: the analytic
 /// solver when the robot has OPW parameters, otherwise the numerical solver from the
 /// current joints plus `extra_starts` deterministic restarts.
-pub fn solve_all(robot: &Robot, target: &Se3, current: &[f64], extra_starts: usize) -> Result<Vec<Vec<f64>>, RoboticsError> {
+pub fn solve_all(
+    robot: &Robot,
+    target: &Se3,
+    current: &[f64],
+    extra_starts: usize,
+) -> Result<Vec<Vec<f64>>, RoboticsError> {
     if current.len() != robot.dof() {
         return Err(RoboticsError::Dimension {
             what: "q",

@@ -35,7 +35,7 @@ impl Default for NumericalIkSettings {
         NumericalIkSettings {
             tol_position: 1e-10,
             tol_rotation: 1e-10,
-            max_iterations: 60,
+            max_iterations: 40,
             max_restarts: 100,
             damping: 1e-3,
             rng_seed: 0x1234_5678_9abc_def0,
@@ -97,8 +97,28 @@ impl NumericalIk {
         NumericalIk {
             settings: NumericalIkSettings::default(),
             data: Data::new(robot),
-            lower: robot.joints.iter().map(|j| if j.limits.lower.is_finite() { j.limits.lower } else { -span(j) }).collect(),
-            upper: robot.joints.iter().map(|j| if j.limits.upper.is_finite() { j.limits.upper } else { span(j) }).collect(),
+            lower: robot
+                .joints
+                .iter()
+                .map(|j| {
+                    if j.limits.lower.is_finite() {
+                        j.limits.lower
+                    } else {
+                        -span(j)
+                    }
+                })
+                .collect(),
+            upper: robot
+                .joints
+                .iter()
+                .map(|j| {
+                    if j.limits.upper.is_finite() {
+                        j.limits.upper
+                    } else {
+                        span(j)
+                    }
+                })
+                .collect(),
             q: vec![0.0; n],
             q_try: vec![0.0; n],
             h: DMatrix::zeros(n, n),
@@ -107,16 +127,24 @@ impl NumericalIk {
     }
 
     fn clamp(&self, q: &mut [f64], robot: &Robot) {
-        for ((x, j), (lo, hi)) in q.iter_mut().zip(&robot.joints).zip(self.lower.iter().zip(&self.upper)) {
+        for ((x, j), (lo, hi)) in q
+            .iter_mut()
+            .zip(&robot.joints)
+            .zip(self.lower.iter().zip(&self.upper))
+        {
             let _ = j;
             *x = x.clamp(*lo, *hi);
         }
     }
 
     /// Solve for `target` (tool pose in world coordinates) starting at `seed`.
-    pub fn solve_from(&mut self, robot: &Robot, target: &Se3, seed: &[f64]) -> Result<IkOutcome, RoboticsError> {
+    pub fn solve_from(
+        &mut self,
+        robot: &Robot,
+        target: &Se3,
+        seed: &[f64],
+    ) -> Result<IkOutcome, RoboticsError> {
         self.data.check(robot, "seed", seed)?;
-        let n = robot.dof();
         let mut rng = SplitMix64(self.settings.rng_seed);
         let mut q0 = seed.to_vec();
         self.clamp(&mut q0, robot);
@@ -124,15 +152,15 @@ impl NumericalIk {
         let mut total_iter = 0;
         for restart in 0..=self.settings.max_restarts {
             if restart > 0 {
-                for i in 0..n {
-                    q0[i] = self.lower[i] + (self.upper[i] - self.lower[i]) * rng.next_f64();
+                for ((x, lo), hi) in q0.iter_mut().zip(&self.lower).zip(&self.upper) {
+                    *x = lo + (hi - lo) * rng.next_f64();
                 }
             }
             let out = self.descend(robot, target, &q0)?;
             total_iter += out.iterations;
-            let better = best
-                .as_ref()
-                .is_none_or(|b| out.position_error + out.rotation_error < b.position_error + b.rotation_error);
+            let better = best.as_ref().is_none_or(|b| {
+                out.position_error + out.rotation_error < b.position_error + b.rotation_error
+            });
             let done = out.converged;
             if better {
                 best = Some(IkOutcome {
@@ -149,12 +177,22 @@ impl NumericalIk {
         best.ok_or(RoboticsError::NotFinite("ik"))
     }
 
-    fn residual(&mut self, robot: &Robot, target: &Se3, q: &[f64]) -> Result<[f64; 6], RoboticsError> {
+    fn residual(
+        &mut self,
+        robot: &Robot,
+        target: &Se3,
+        q: &[f64],
+    ) -> Result<[f64; 6], RoboticsError> {
         forward_kinematics(robot, &mut self.data, q)?;
         Ok(pose_error(&tool_pose_from(robot, &self.data), target))
     }
 
-    fn descend(&mut self, robot: &Robot, target: &Se3, start: &[f64]) -> Result<IkOutcome, RoboticsError> {
+    fn descend(
+        &mut self,
+        robot: &Robot,
+        target: &Se3,
+        start: &[f64],
+    ) -> Result<IkOutcome, RoboticsError> {
         let n = robot.dof();
         self.q.copy_from_slice(start);
         let q = std::mem::take(&mut self.q);
@@ -173,6 +211,9 @@ impl NumericalIk {
         // after a bad one; Sugihara's E-proportional term keeps far-away steps short.
         let mut mu = st.damping;
         let mut fresh_jacobian = true;
+        // Accepted steps in a row that cut the error by less than 10 %: a descent that
+        // crawls (along a limit, into a local minimum) is abandoned for a restart.
+        let mut slow = 0;
         while iterations < st.max_iterations {
             let (ep, er) = norms(&e);
             if ep < st.tol_position && er < st.tol_rotation {
@@ -185,10 +226,12 @@ impl NumericalIk {
             }
             let j = &self.data.jacobian;
             let lambda = 0.5 * err * 1e-2 + mu;
+            let ev = nalgebra::Vector6::from_row_slice(&e);
             for r in 0..n {
-                self.g[r] = (0..6).map(|k| j[(k, r)] * e[k]).sum();
+                let jr = j.column(r);
+                self.g[r] = jr.dot(&ev);
                 for c in 0..=r {
-                    let v: f64 = (0..6).map(|k| j[(k, r)] * j[(k, c)]).sum();
+                    let v = jr.dot(&j.column(c));
                     self.h[(r, c)] = v;
                     self.h[(c, r)] = v;
                 }
@@ -205,18 +248,21 @@ impl NumericalIk {
             let e_try = self.residual(robot, target, &qt)?;
             let err_try = e_try.iter().map(|x| x * x).sum::<f64>();
             if err_try < err {
+                slow = if err_try > 0.9 * err { slow + 1 } else { 0 };
                 std::mem::swap(&mut self.q, &mut qt);
                 e = e_try;
                 err = err_try;
                 mu = (mu * 0.1).max(1e-12);
                 fresh_jacobian = true;
+                if slow >= 4 {
+                    self.q_try = qt;
+                    break;
+                }
             } else {
                 mu *= 10.0;
-                // Restore the FK of the accepted point for the next Jacobian.
-                let q = std::mem::take(&mut self.q);
-                self.residual(robot, target, &q)?;
-                self.q = q;
-                fresh_jacobian = true;
+                // data.jacobian still belongs to the accepted point (the trial only
+                // overwrote the frames), so the next try reuses it.
+                fresh_jacobian = false;
                 if mu > 1e4 {
                     // A local minimum or a joint limit: let a restart try elsewhere.
                     self.q_try = qt;
@@ -280,8 +326,17 @@ impl IkSolver for NumericalIk {
         "levenberg-marquardt"
     }
 
-    fn solve(&mut self, robot: &Robot, target: &Se3, current: &[f64]) -> Result<Vec<Vec<f64>>, RoboticsError> {
+    fn solve(
+        &mut self,
+        robot: &Robot,
+        target: &Se3,
+        current: &[f64],
+    ) -> Result<Vec<Vec<f64>>, RoboticsError> {
         let out = self.solve_from(robot, target, current)?;
-        Ok(if out.converged { vec![out.q] } else { Vec::new() })
+        Ok(if out.converged {
+            vec![out.q]
+        } else {
+            Vec::new()
+        })
     }
 }

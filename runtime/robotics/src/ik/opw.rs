@@ -43,7 +43,12 @@ pub fn opw_forward(p: &OpwParameters, t: &[f64; 6]) -> Se3 {
     let cz1 = p.c2 * t[1].cos() + k * (t[1] + t[2] + psi3).cos();
     let (s1, c1) = t[0].sin_cos();
     let c = Vec3::new(cx1 * c1 - p.b * s1, cx1 * s1 + p.b * c1, cz1 + p.c1);
-    let r = (Se3::rot_z(t[0]) * Se3::rot_y(t[1] + t[2]) * Se3::rot_z(t[3]) * Se3::rot_y(t[4]) * Se3::rot_z(t[5])).rot;
+    let r = (Se3::rot_z(t[0])
+        * Se3::rot_y(t[1] + t[2])
+        * Se3::rot_z(t[3])
+        * Se3::rot_y(t[4])
+        * Se3::rot_z(t[5]))
+    .rot;
     Se3::new(r, c + r.column(2) * p.c4)
 }
 
@@ -89,7 +94,11 @@ pub fn opw_inverse(p: &OpwParameters, pose: &Se3) -> Vec<[f64; 6]> {
         }
         let alpha = cos_a.clamp(-1.0, 1.0).acos();
         let beta = cos_b.clamp(-1.0, 1.0).acos();
-        let phi = if branch == 0 { nx.atan2(dz) } else { -nx.atan2(dz) };
+        let phi = if branch == 0 {
+            nx.atan2(dz)
+        } else {
+            -nx.atan2(dz)
+        };
         for elbow in [0, 1] {
             let (th2, th3) = if elbow == 0 {
                 (phi - alpha, beta - psi3)
@@ -101,7 +110,10 @@ pub fn opw_inverse(p: &OpwParameters, pose: &Se3) -> Vec<[f64; 6]> {
             let s5 = (rce[(0, 2)] * rce[(0, 2)] + rce[(1, 2)] * rce[(1, 2)]).sqrt();
             let th5 = s5.atan2(rce[(2, 2)]);
             let (th4, th6) = if s5 > 1e-12 {
-                (rce[(1, 2)].atan2(rce[(0, 2)]), rce[(2, 1)].atan2(-rce[(2, 0)]))
+                (
+                    rce[(1, 2)].atan2(rce[(0, 2)]),
+                    rce[(2, 1)].atan2(-rce[(2, 0)]),
+                )
             } else {
                 // Wrist singularity (θ5 = 0): only θ4 + θ6 is defined; put it all in θ6.
                 (0.0, rce[(1, 0)].atan2(rce[(0, 0)]))
@@ -118,10 +130,14 @@ impl OpwSolver {
     /// forward kinematics.
     pub fn new(robot: &Robot) -> Result<OpwSolver, RoboticsError> {
         let Some(params) = robot.opw else {
-            return Err(RoboticsError::NoAnalyticSolver("the robot has no OPW parameters".into()));
+            return Err(RoboticsError::NoAnalyticSolver(
+                "the robot has no OPW parameters".into(),
+            ));
         };
         if robot.dof() != 6 || robot.joints.iter().any(|j| j.kind != JointKind::Revolute) {
-            return Err(RoboticsError::NoAnalyticSolver("OPW needs six revolute joints".into()));
+            return Err(RoboticsError::NoAnalyticSolver(
+                "OPW needs six revolute joints".into(),
+            ));
         }
         let mut data = Data::new(robot);
         let fl = |data: &mut Data, q: &[f64]| -> Result<Se3, RoboticsError> {
@@ -160,7 +176,8 @@ impl OpwSolver {
     /// Every solution (robot joint angles, each wrapped into (−π, π]) for a tool pose in
     /// world coordinates. Limits are not applied here; see [`super::expand_within_limits`].
     pub fn solve_all(&self, target: &Se3) -> Vec<[f64; 6]> {
-        let opw_pose = self.base.inverse() * *target * self.tool.inverse() * self.flange_fix.inverse();
+        let opw_pose =
+            self.base.inverse() * *target * self.tool.inverse() * self.flange_fix.inverse();
         opw_inverse(&self.params, &opw_pose)
             .into_iter()
             .map(|t| from_opw(&self.params, &t))
@@ -177,7 +194,9 @@ impl OpwSolver {
         let p = &self.params;
         let psi3 = p.a2.atan2(p.c3);
         // Wrist centre in the frame turned by θ1: in front of the shoulder when x > a1.
-        let cx1 = p.c2 * t[1].sin() + (p.a2 * p.a2 + p.c3 * p.c3).sqrt() * (t[1] + t[2] + psi3).sin() + p.a1;
+        let cx1 = p.c2 * t[1].sin()
+            + (p.a2 * p.a2 + p.c3 * p.c3).sqrt() * (t[1] + t[2] + psi3).sin()
+            + p.a1;
         (cx1 < 0.0, wrap(t[2] + psi3) < 0.0, wrap(t[4]) < 0.0)
     }
 }
@@ -202,9 +221,11 @@ pub fn fit_signs_and_offsets(robot: &Robot, lengths: [f64; 7]) -> Option<OpwPara
     for sa2 in [1.0, -1.0] {
         for sb in [1.0, -1.0] {
             for mask in 0..(1u32 << 6) {
-                let signs: [f64; 6] = std::array::from_fn(|i| if mask >> i & 1 == 1 { -1.0 } else { 1.0 });
+                let signs: [f64; 6] =
+                    std::array::from_fn(|i| if mask >> i & 1 == 1 { -1.0 } else { 1.0 });
                 for omask in 0..(4u32.pow(6)) {
-                    let offsets: [f64; 6] = std::array::from_fn(|i| quarter[(omask >> (2 * i) & 3) as usize]);
+                    let offsets: [f64; 6] =
+                        std::array::from_fn(|i| quarter[(omask >> (2 * i) & 3) as usize]);
                     test.opw = Some(OpwParameters {
                         a1,
                         a2: a2 * sa2,
@@ -251,7 +272,10 @@ mod tests {
             let back = opw_forward(&p, s);
             let dp = (back.trans - pose.trans).norm();
             let dr = (back.rot - pose.rot).norm();
-            assert!(dp < 1e-10 && dr < 1e-10, "solution {i} {s:?}: {dp:.3e} {dr:.3e}");
+            assert!(
+                dp < 1e-10 && dr < 1e-10,
+                "solution {i} {s:?}: {dp:.3e} {dr:.3e}"
+            );
         }
     }
 }
