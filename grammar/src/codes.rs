@@ -32,11 +32,13 @@ pub const E0014: Code = Code("E0014");
 pub const E0015: Code = Code("E0015");
 /// An expression nested more than 1000 levels deep.
 pub const E0016: Code = Code("E0016");
+/// More than `MAX_BLOCK_DEPTH` blocks and brackets open at once.
+pub const E0017: Code = Code("E0017");
 /// `: =` written with spaces or tabs between `:` and `=` (read as `:=`).
 pub const W0001: Code = Code("W0001");
 
 /// Every code this crate defines, for the documentation test.
 pub const ALL: &[Code] = &[
     E0001, E0002, E0003, E0004, E0005, E0006, E0010, E0011, E0012, E0013, E0014, E0015, E0016,
-    W0001,
+    E0017, W0001,
 ];

@@ -441,6 +441,10 @@ pub enum Mode {
 /// How many errors per file get their missing `;` placed after the previous token.
 const RELEX_BUDGET: u32 = 64;
 
+/// How many blocks may be open at once. Deeper blocks are dropped whole (reported once,
+/// E0017), so no later phase recurses deeper than this over the tree.
+pub const MAX_BLOCK_DEPTH: u32 = 256;
+
 /// A token with its byte range, as lalrpop's external-lexer interface wants it.
 pub type Spanned<'s> = (usize, Token<'s>, usize);
 
@@ -467,6 +471,12 @@ pub struct Lexer<'s> {
     error_ends: Vec<u32>,
     /// An unterminated comment ran to the end of the input.
     comment_to_end: bool,
+    /// Blocks open at the current token (openers minus closers, never below zero).
+    block_depth: u32,
+    /// Blocks open inside a dropped too-deep block; tokens are dropped while non-zero.
+    dropped_depth: u32,
+    /// E0017 was reported.
+    depth_reported: bool,
     /// Lexical diagnostics, in source order.
     pub diagnostics: Vec<Diagnostic>,
 }
@@ -507,6 +517,9 @@ impl<'s> Lexer<'s> {
             relex_budget: std::cell::Cell::new(RELEX_BUDGET),
             error_ends: Vec::new(),
             comment_to_end: false,
+            block_depth: 0,
+            dropped_depth: 0,
+            depth_reported: false,
             diagnostics: Vec::new(),
         }
     }
@@ -629,7 +642,7 @@ impl<'s> Lexer<'s> {
             return Some((0, t, 0));
         }
         if self.lookahead.is_none() {
-            self.lookahead = self.next_real();
+            self.lookahead = self.next_within_depth();
         }
         if let Some(&(at, tok)) = self.insertions.get(self.next_insertion) {
             let before = self.lookahead.as_ref().is_none_or(|(s, _, _)| at <= *s);
@@ -644,6 +657,45 @@ impl<'s> Lexer<'s> {
             self.error_ends.push(u32::try_from(t.2).unwrap_or(u32::MAX));
         }
         Some(t)
+    }
+
+    /// The next real token, dropping blocks nested deeper than [`MAX_BLOCK_DEPTH`] whole
+    /// (from the opener that goes too deep to its matching closer).
+    fn next_within_depth(&mut self) -> Option<Spanned<'s>> {
+        loop {
+            let t = self.next_real()?;
+            let delta = block_delta(&t.1);
+            if self.dropped_depth > 0 {
+                match delta {
+                    1 => self.dropped_depth += 1,
+                    -1 => self.dropped_depth -= 1,
+                    _ => {}
+                }
+                continue;
+            }
+            match delta {
+                1 if self.block_depth >= MAX_BLOCK_DEPTH => {
+                    if !self.depth_reported {
+                        self.depth_reported = true;
+                        let span = self.span(t.0, t.2);
+                        self.diagnostics.push(
+                            Diagnostic::error(codes::E0017, "blocks nested too deeply")
+                                .with_primary(span, "this block is not read")
+                                .with_note(format!(
+                                    "at most {MAX_BLOCK_DEPTH} blocks and parentheses may be open at once"
+                                ))
+                                .with_help("move the inner part into a procedure"),
+                        );
+                    }
+                    self.dropped_depth = 1;
+                    continue;
+                }
+                1 => self.block_depth += 1,
+                -1 => self.block_depth = self.block_depth.saturating_sub(1),
+                _ => {}
+            }
+            return Some(t);
+        }
     }
 
     /// The next token of the source, lexical errors reported and invalid runs merged.
@@ -707,6 +759,33 @@ impl<'s> Lexer<'s> {
                 (start, Token::Error, end)
             }
         }
+    }
+}
+
+/// +1 for a token that opens a block or a bracket, -1 for one that closes it.
+fn block_delta(t: &Token<'_>) -> i8 {
+    match t {
+        Token::If
+        | Token::While
+        | Token::Repeat
+        | Token::For
+        | Token::Case
+        | Token::Record
+        | Token::Procedure
+        | Token::Function
+        | Token::LParen
+        | Token::LBracket => 1,
+        Token::EndIf
+        | Token::EndWhile
+        | Token::Until
+        | Token::EndFor
+        | Token::EndCase
+        | Token::EndRecord
+        | Token::EndProcedure
+        | Token::EndFunction
+        | Token::RParen
+        | Token::RBracket => -1,
+        _ => 0,
     }
 }
 

@@ -207,3 +207,26 @@ fn deeply_nested_truncated_blocks_give_up_quietly() {
     let (_, d, _) = parse(&src);
     assert_eq!(codes_of(&d), vec!["E0011"]);
 }
+
+/// Blocks nested far beyond the limit are dropped whole, reported once, and the program
+/// around them still parses; the tree stays shallow, so dropping or walking it is safe.
+#[test]
+fn blocks_nested_too_deeply_are_dropped_and_reported_once() {
+    let deep = 20_000;
+    let src = format!(
+        "PROGRAM p;\nBEGIN\n{}HALT;\n{}\nPAUSE;\nENDPROGRAM\n",
+        "IF TRUE THEN ".repeat(deep),
+        "ENDIF; ".repeat(deep)
+    );
+    let (program, diags, _) = parse(&src);
+    assert_eq!(codes_of(&diags), vec!["E0017"]);
+    let dump = irl_syntax::dump(&program);
+    assert!(dump.contains("pause"), "{}", &dump[..dump.len().min(400)]);
+    // An unclosed deep nest ends the same way, without a crash.
+    let open = format!(
+        "PROGRAM p;\nBEGIN\n{}HALT;\nENDPROGRAM\n",
+        "WHILE TRUE DO ".repeat(deep)
+    );
+    let (_, diags, _) = parse(&open);
+    assert!(codes_of(&diags).contains(&"E0017"));
+}

@@ -244,7 +244,7 @@ mod tests {
         let d = Diagnostic::error(Code("E0000"), "x")
             .with_primary(Span::new(f, 10, 90), "here")
             .with_secondary(Span::new(crate::FileId(7), 0, 1), "nowhere");
-        let _ = human(&map, &[d.clone()], true);
+        let _ = human(&map, std::slice::from_ref(&d), true);
         let _ = json_line(&map, &d);
     }
 

@@ -113,7 +113,11 @@ fn check(file: PathBuf, options: CheckOptions, format: MessageFormat) -> u8 {
         }
     }
     // exit_code() is 0, 1 or 2.
-    u8::try_from(outcome.exit_code()).unwrap_or(2)
+    let code = u8::try_from(outcome.exit_code()).unwrap_or(2);
+    // The process ends now: freeing the trees node by node would only cost time (about a
+    // tenth of a check on a large program), so leave that to the operating system.
+    std::mem::forget(outcome);
+    code
 }
 
 fn explain(code: &str) -> u8 {

@@ -1,6 +1,6 @@
 //! Criterion benchmarks, named `algorithm/case`. The reference numbers (trimesh,
 //! manifold3d) come from benches/reference/geometry_reference.py on the same machine;
-//! docs/perf-geometry.md has both side by side.
+//! docs/performance.md has both side by side.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use irl_geometry::csg::{CsgNode, CsgOp};

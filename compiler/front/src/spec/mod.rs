@@ -97,7 +97,7 @@ pub struct MotionDefaults {
 }
 
 impl MotionDefaults {
-    /// The built-in start values (documented in docs/language-files.md).
+    /// The built-in start values (documented in docs/language.md, "Companion files").
     pub fn builtin() -> MotionDefaults {
         MotionDefaults {
             speed: 250.0,

@@ -515,7 +515,7 @@ fn toml_error(file: FileId, text: &str, e: &toml::de::Error) -> Diagnostic {
     let mut d = Diagnostic::error(code, format!("{title}: {message}")).with_primary(span, label);
     d = match code {
         c if c == codes::MISSING_KEY => {
-            d.with_help("add the key; docs/language-files.md lists every key")
+            d.with_help("add the key; docs/language.md (Companion files) lists every key")
         }
         c if c == codes::WRONG_TYPE => {
             d.with_help("numbers are written without quotes, names with quotes")

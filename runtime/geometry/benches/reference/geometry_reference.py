@@ -1,4 +1,4 @@
-"""Reference timings for docs/perf-geometry.md: trimesh mass properties and manifold3d
+"""Reference timings for docs/performance.md: trimesh mass properties and manifold3d
 booleans on the same meshes as benches/geometry.rs.
 
     python -m venv /work/targets/geometry-venv

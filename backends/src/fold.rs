@@ -1,0 +1,199 @@
+//! Which temporaries are folded back into the expression that reads them.
+//!
+//! A temporary `%t` is folded when (1) its definition is pure (copy, unary, binary,
+//! itor, intrinsic, get), (2) the validator counts one reading instruction
+//! (`RoutineInfo::temp_uses`), (3) that instruction is later in the same block, reads it
+//! exactly once, in a position evaluated once before the instruction's own effect (not a
+//! `case` selector, `for` bound or `wait_until` condition, not inside a nested block),
+//! and (4) every instruction in between is itself a pure temporary definition. Then
+//! nothing between definition and use can change what the definition reads, so the
+//! folded expression computes the same value at the use.
+
+use irl_ir::{
+    Arg, Block, Handle, Inst, MoveTarget, Operand, Place, Proj, Routine, RoutineInfo, Temp,
+};
+use std::collections::HashSet;
+
+/// The set of folded temporaries of one routine (by temporary index).
+pub fn plan(routine: &Routine, info: &RoutineInfo) -> HashSet<usize> {
+    let mut folded = HashSet::new();
+    plan_block(&routine.body, info, &mut folded);
+    folded
+}
+
+fn plan_block(block: &Block, info: &RoutineInfo, folded: &mut HashSet<usize>) {
+    for (i, inst) in block.insts.iter().enumerate() {
+        for_each_child(inst, &mut |b| plan_block(b, info, folded));
+        let Some(t) = pure_temp_def(inst) else {
+            continue;
+        };
+        if info.temp_uses.get(t.index()).copied() != Some(1) {
+            continue;
+        }
+        for later in block.insts.iter().skip(i + 1) {
+            let anywhere = reads(later, t, true);
+            if anywhere > 0 {
+                if anywhere == 1 && reads(later, t, false) == 1 {
+                    folded.insert(t.index());
+                }
+                break;
+            }
+            if pure_temp_def(later).is_none() {
+                break;
+            }
+        }
+    }
+}
+
+/// The temporary a pure instruction defines.
+pub fn pure_temp_def(inst: &Inst) -> Option<Handle<Temp>> {
+    let dst = match inst {
+        Inst::Copy { dst, .. }
+        | Inst::Unary { dst, .. }
+        | Inst::Binary { dst, .. }
+        | Inst::IntToReal { dst, .. }
+        | Inst::Intrinsic { dst, .. }
+        | Inst::Get { dst, .. } => dst,
+        _ => return None,
+    };
+    match dst {
+        Place::Temp(t) => Some(*t),
+        _ => None,
+    }
+}
+
+fn for_each_child(inst: &Inst, f: &mut dyn FnMut(&Block)) {
+    match inst {
+        Inst::If { then_, else_, .. } => {
+            f(then_);
+            f(else_);
+        }
+        Inst::Loop { body } | Inst::For { body, .. } => f(body),
+        Inst::Case { arms, default, .. } => {
+            for a in arms {
+                f(&a.body);
+            }
+            if let Some(d) = default {
+                f(d);
+            }
+        }
+        Inst::WaitUntil { cond_block, .. } => f(cond_block),
+        _ => {}
+    }
+}
+
+fn count(op: &Operand, t: Handle<Temp>) -> usize {
+    usize::from(matches!(op, Operand::Place(Place::Temp(x)) if *x == t))
+}
+
+fn count_path(path: &[Proj], t: Handle<Temp>) -> usize {
+    path.iter()
+        .map(|p| match p {
+            Proj::Index(ix) => ix.iter().map(|o| count(o, t)).sum(),
+            Proj::Field(_) => 0,
+        })
+        .sum()
+}
+
+/// How often `inst` reads `t`: in foldable positions only (`anywhere == false`), or
+/// everywhere including nested blocks and once-per-arm positions.
+fn reads(inst: &Inst, t: Handle<Temp>, anywhere: bool) -> usize {
+    let c = |o: &Operand| count(o, t);
+    let many = |ops: &[Operand]| ops.iter().map(|o| count(o, t)).sum::<usize>();
+    let only_anywhere = |n: usize| if anywhere { n } else { 0 };
+    let mut n = match inst {
+        Inst::Copy { src, .. } | Inst::IntToReal { src, .. } => c(src),
+        Inst::Unary { arg, .. } => c(arg),
+        Inst::Binary { lhs, rhs, .. } => c(lhs) + c(rhs),
+        Inst::Intrinsic { args, .. } => many(args),
+        Inst::Get { base, path, .. } => c(base) + count_path(path, t),
+        Inst::Set { path, value, .. } => count_path(path, t) + c(value),
+        Inst::Make { elems, .. } => many(elems),
+        Inst::ListLen { list, .. } => c(list),
+        Inst::List { args, .. } => many(args),
+        Inst::Call { args, .. } => args
+            .iter()
+            .map(|a| match a {
+                Arg::Value(o) => c(o),
+                Arg::Ref(_) => 0,
+            })
+            .sum(),
+        Inst::If { cond, .. } | Inst::BreakIf { cond } => c(cond),
+        Inst::For { from, to, step, .. } => only_anywhere(c(from) + c(to) + c(step)),
+        Inst::Case { selector, .. } => only_anywhere(c(selector)),
+        Inst::WaitUntil { cond, .. } => only_anywhere(c(cond)),
+        Inst::Return { value } => value.as_ref().map_or(0, c),
+        Inst::Move {
+            target,
+            via,
+            params,
+            ..
+        } => {
+            let tg = match target {
+                MoveTarget::Single(o) => c(o),
+                MoveTarget::Path(ops) => many(ops),
+            };
+            let p = &params;
+            tg + via.as_ref().map_or(0, c)
+                + c(&p.speed)
+                + c(&p.speed_ori)
+                + c(&p.speed_ptp)
+                + c(&p.acc)
+                + c(&p.acc_ptp)
+                + c(&p.c_ptp)
+                + c(&p.c_cp)
+                + p.time.as_ref().map_or(0, c)
+                + c(&p.tool)
+                + c(&p.base)
+        }
+        Inst::SetOutput { value, .. } => c(value),
+        Inst::WaitTime { seconds } => c(seconds),
+        Inst::Write { file, items, .. } => file.as_ref().map_or(0, c) + many(items),
+        Inst::Read { file, .. } => file.as_ref().map_or(0, c),
+        Inst::Open { name, .. } => c(name),
+        Inst::Close { file } | Inst::Eof { file, .. } => c(file),
+        Inst::Loop { .. }
+        | Inst::Break
+        | Inst::Continue
+        | Inst::Label { .. }
+        | Inst::Goto { .. }
+        | Inst::ReadInput { .. }
+        | Inst::Halt
+        | Inst::Pause => 0,
+    };
+    if anywhere {
+        for_each_child(inst, &mut |b| {
+            n += b.insts.iter().map(|i| reads(i, t, true)).sum::<usize>();
+        });
+    }
+    n
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use irl_diagnostics::FileId;
+
+    fn folded_of(src: &str) -> Vec<usize> {
+        let m = irl_ir::parse(FileId(0), src).unwrap();
+        let v = irl_ir::validate(&m).unwrap();
+        let (h, r) = m.routines.iter().next().unwrap();
+        let info = v.info().routine(h).unwrap();
+        let mut f: Vec<_> = plan(r, info).into_iter().collect();
+        f.sort();
+        f
+    }
+
+    #[test]
+    fn single_use_chains_fold_and_shared_or_crossing_values_do_not() {
+        let src = "module m\nvar $a: int = 0\nmain m() {\n  temp %0: int\n  temp %1: int\n  temp %2: int\n  temp %3: bool\n  %0 = add.i $a, 1\n  %1 = mul.i %0, 2\n  $a = copy %1\n  %2 = add.i $a, 3\n  $a = copy 0\n  $a = copy %2\n  %3 = gt.i $a, 1\n  if %3 {\n    $a = copy 1\n  }\n}\n";
+        // %2 is read after `$a = copy 0` intervenes, so it is not folded.
+        assert_eq!(folded_of(src), vec![0, 1, 3]);
+    }
+
+    #[test]
+    fn case_selectors_and_nested_reads_are_not_folded() {
+        let src = "module m\nvar $a: int = 0\nmain m() {\n  temp %0: int\n  temp %1: int\n  %0 = add.i $a, 1\n  case %0 {\n    1 => {\n      $a = copy 2\n    }\n  }\n  %1 = add.i $a, 1\n  loop {\n    $a = copy %1\n    break\n  }\n}\n";
+        assert_eq!(folded_of(src), Vec::<usize>::new());
+    }
+}

@@ -1,0 +1,116 @@
+//! Every code of `irl_backends::codes` has its page `docs/errors/CODE.md`, every page in
+//! E2001–E2099 belongs to a defined code, and each page's first example (after
+//! `## Example`) raises its code when run through the table loader (`table` examples;
+//! one whose first line is `# overlay on the built-in c table` is merged over the `c`
+//! table first) or through the `c` back-end (`ir` examples; E2050's is emitted into a
+//! directory that does not exist).
+
+use irl_backends::{EmitOptions, codes, emit, load, table, write_files};
+use irl_diagnostics::{Diagnostic, SourceMap};
+use std::path::{Path, PathBuf};
+
+fn docs() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/errors")
+}
+
+/// The fence tag and body of the first fenced block after `## Example`.
+fn example(page: &str) -> Option<(String, String)> {
+    let rest = page.split("## Example").nth(1)?;
+    let start = rest.find("```")?;
+    let after = &rest[start + 3..];
+    let nl = after.find('\n')?;
+    let tag = after[..nl].trim().to_string();
+    let body = &after[nl + 1..];
+    let end = body.find("```")?;
+    Some((tag, body[..end].to_string()))
+}
+
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
+fn run_table(body: &str) -> Vec<Diagnostic> {
+    let text = if body.starts_with("# overlay on the built-in c table") {
+        let mut base: toml::Table = toml::from_str(table::C_TABLE).unwrap();
+        let over: toml::Table = toml::from_str(body).expect("overlay is TOML");
+        merge(&mut base, over);
+        toml::to_string(&base).unwrap()
+    } else {
+        body.to_string()
+    };
+    let mut map = SourceMap::new();
+    let f = map.add("example.toml", text.clone());
+    load(f, &text).err().unwrap_or_default()
+}
+
+fn run_ir(code: &str, body: &str) -> Vec<Diagnostic> {
+    let mut map = SourceMap::new();
+    let f = map.add("example.ir", body);
+    let m = irl_ir::parse(f, body).expect("example parses");
+    let v = irl_ir::validate(&m).expect("example validates");
+    let t = load(map.add("c.toml", table::C_TABLE), table::C_TABLE).unwrap();
+    match emit(v.get(), &t, EmitOptions::default()) {
+        Err(d) => d,
+        Ok(files) if code == codes::WRITE_FAILED.as_str() => {
+            let dir = tempfile::tempdir().unwrap();
+            let missing = dir.path().join("does/not/exist");
+            write_files(&missing, &files).err().unwrap_or_default()
+        }
+        Ok(_) => Vec::new(),
+    }
+}
+
+#[test]
+fn every_code_has_a_page_and_every_page_raises_its_code() {
+    for code in codes::ALL {
+        let path = docs().join(format!("{}.md", code.as_str()));
+        let page = std::fs::read_to_string(&path)
+            .unwrap_or_else(|_| panic!("missing page {}", path.display()));
+        assert!(
+            page.starts_with(&format!("# {}: ", code.as_str())),
+            "{} title",
+            code.as_str()
+        );
+        assert!(page.contains("## Fix"), "{} has no Fix", code.as_str());
+        let (tag, body) =
+            example(&page).unwrap_or_else(|| panic!("{} has no example", code.as_str()));
+        let diags = match tag.as_str() {
+            "table" => run_table(&body),
+            "ir" => run_ir(code.as_str(), &body),
+            other => panic!("{}: unexpected example kind {other}", code.as_str()),
+        };
+        assert!(
+            diags.iter().any(|d| d.code == code),
+            "{}'s example raised {:?}",
+            code.as_str(),
+            diags.iter().map(|d| d.code.as_str()).collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
+fn every_page_in_the_range_is_a_defined_code() {
+    for entry in std::fs::read_dir(docs()).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        let Some(stem) = name.strip_suffix(".md") else {
+            continue;
+        };
+        let in_range = stem
+            .strip_prefix('E')
+            .and_then(|n| n.parse::<u32>().ok())
+            .is_some_and(|n| (2001..=2099).contains(&n));
+        if in_range {
+            assert!(
+                codes::ALL.iter().any(|c| c.as_str() == stem),
+                "page {name} has no code constant"
+            );
+        }
+    }
+}

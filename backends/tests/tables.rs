@@ -1,0 +1,117 @@
+//! Broken translation tables: each problem is a diagnostic labelled inside the TOML file
+//! (snapshots of the rendering), and the built-in table loads clean.
+
+use irl_backends::{codes, load, table};
+use irl_diagnostics::{SourceMap, render};
+
+/// Load `text` as a table; returns the codes and the rendering.
+fn diagnose(text: &str) -> (Vec<&'static str>, String) {
+    let mut map = SourceMap::new();
+    let f = map.add("broken.toml", text);
+    match load(f, text) {
+        Ok(_) => (Vec::new(), String::new()),
+        Err(d) => (
+            d.iter().map(|x| x.code.as_str()).collect(),
+            render::human(&map, &d, false),
+        ),
+    }
+}
+
+/// The built-in `c` table with one textual edit.
+fn c_with(from: &str, to: &str) -> String {
+    assert!(table::C_TABLE.contains(from), "{from}");
+    table::C_TABLE.replacen(from, to, 1)
+}
+
+#[test]
+fn builtin_c_table_loads() {
+    let mut map = SourceMap::new();
+    let f = map.add("c.toml", table::C_TABLE);
+    let t = load(f, table::C_TABLE).unwrap();
+    assert_eq!(t.name, "c");
+    assert_eq!(t.extension, "c");
+    assert!(t.has_hook("c_ioci"));
+    assert!(table::builtin("c").is_some());
+    assert!(table::builtin("nope").is_none());
+}
+
+#[test]
+fn unknown_key_is_labelled() {
+    let (codes_, text) = diagnose(&c_with(
+        "indent = \"    \"",
+        "indent = \"    \"\nindnet = 2",
+    ));
+    assert_eq!(codes_, vec![codes::UNKNOWN_KEY.as_str()]);
+    assert!(text.contains("indnet"), "{text}");
+    insta::assert_snapshot!("unknown_key", text);
+}
+
+#[test]
+fn missing_template_is_labelled() {
+    let (codes_, text) = diagnose(&c_with("goto = \"goto ${name};\"\n", ""));
+    assert_eq!(codes_, vec![codes::MISSING_ENTRY.as_str()]);
+    assert!(text.contains("goto"), "{text}");
+    insta::assert_snapshot!("missing_template", text);
+}
+
+#[test]
+fn unknown_placeholder_is_labelled_at_the_placeholder() {
+    let (codes_, text) = diagnose(&c_with("if (${cond}) {", "if (${condition}) {"));
+    assert_eq!(codes_, vec![codes::UNKNOWN_PLACEHOLDER.as_str()]);
+    assert!(text.contains("${condition}"), "{text}");
+    insta::assert_snapshot!("unknown_placeholder", text);
+}
+
+#[test]
+fn bad_values_are_labelled() {
+    let (c1, t1) = diagnose(&c_with("max_length = 31", "max_length = 3"));
+    assert_eq!(c1, vec![codes::BAD_VALUE.as_str()]);
+    insta::assert_snapshot!("bad_max_length", t1);
+    let (c2, t2) = diagnose(&c_with("case = \"keep\"", "case = \"camel\""));
+    assert_eq!(c2, vec![codes::BAD_VALUE.as_str()]);
+    insta::assert_snapshot!("bad_case", t2);
+    let (c3, _) = diagnose(&c_with("prec = 70 }", "prec = 700 }"));
+    assert_eq!(c3, vec![codes::BAD_VALUE.as_str()]);
+    let (c4, _) = diagnose(&c_with("if (${cond}) {", "if (${cond) {"));
+    assert_eq!(c4, vec![codes::BAD_VALUE.as_str()]);
+}
+
+#[test]
+fn syntax_errors_and_unknown_hooks() {
+    let (c1, t1) = diagnose("[target\nname = 1");
+    assert_eq!(c1, vec![codes::TOML_SYNTAX.as_str()]);
+    insta::assert_snapshot!("toml_syntax", t1);
+    let (c2, t2) = diagnose(&c_with("hooks = [\"c_ioci\"]", "hooks = [\"c_iocy\"]"));
+    assert_eq!(c2, vec![codes::UNKNOWN_HOOK.as_str()]);
+    insta::assert_snapshot!("unknown_hook", t2);
+}
+
+#[test]
+fn every_problem_of_a_table_is_reported_not_only_the_first() {
+    let broken = c_with("if (${cond}) {", "if (${c}) {");
+    let broken = broken.replacen("goto ${name};", "goto ${label};", 1);
+    let (codes_, _) = diagnose(&broken);
+    assert_eq!(codes_.len(), 2);
+}
+
+#[test]
+fn arbitrary_bytes_never_panic_the_loader() {
+    let base = table::C_TABLE.as_bytes();
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    for _ in 0..300 {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        let mut bytes = base.to_vec();
+        let at = (seed as usize) % bytes.len();
+        let len = ((seed >> 20) as usize % 40).min(bytes.len() - at);
+        bytes.drain(at..at + len);
+        let text = String::from_utf8_lossy(&bytes);
+        let mut map = SourceMap::new();
+        let f = map.add("m.toml", text.to_string());
+        if let Err(d) = load(f, &text) {
+            assert!(!d.is_empty());
+            let _ = render::human(&map, &d, false);
+        }
+    }
+}
