@@ -32,7 +32,7 @@ pub const E0014: Code = Code("E0014");
 pub const E0015: Code = Code("E0015");
 /// An expression nested more than 1000 levels deep.
 pub const E0016: Code = Code("E0016");
-/// More than `MAX_BLOCK_DEPTH` blocks and brackets open at once.
+/// More than `MAX_BLOCK_DEPTH` blocks open at once.
 pub const E0017: Code = Code("E0017");
 /// `: =` written with spaces or tabs between `:` and `=` (read as `:=`).
 pub const W0001: Code = Code("W0001");

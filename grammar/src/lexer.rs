@@ -475,6 +475,10 @@ pub struct Lexer<'s> {
     block_depth: u32,
     /// Blocks open inside a dropped too-deep block; tokens are dropped while non-zero.
     dropped_depth: u32,
+    /// `ARRAY`/`LIST` type constructors since the last `;` (`ARRAY … OF ARRAY … OF …`).
+    type_chain: u32,
+    /// Dropping one too-deep `ARRAY …`/`LIST` constructor, up to and including its `OF`.
+    dropping_type: bool,
     /// E0017 was reported.
     depth_reported: bool,
     /// Lexical diagnostics, in source order.
@@ -519,6 +523,8 @@ impl<'s> Lexer<'s> {
             comment_to_end: false,
             block_depth: 0,
             dropped_depth: 0,
+            type_chain: 0,
+            dropping_type: false,
             depth_reported: false,
             diagnostics: Vec::new(),
         }
@@ -664,6 +670,26 @@ impl<'s> Lexer<'s> {
     fn next_within_depth(&mut self) -> Option<Spanned<'s>> {
         loop {
             let t = self.next_real()?;
+            if self.dropping_type {
+                // Drop the constructor up to its `OF`, so the type is read as the same
+                // chain without it (`ARRAY [..] OF` × the limit, then the element type).
+                self.dropping_type = t.1 != Token::Of && t.1 != Token::Semi;
+                if t.1 != Token::Semi {
+                    continue;
+                }
+            }
+            match t.1 {
+                Token::Semi => self.type_chain = 0,
+                Token::Array | Token::List => {
+                    self.type_chain += 1;
+                    if self.type_chain > MAX_BLOCK_DEPTH {
+                        self.report_depth(t.0, t.2, "this type constructor is not read");
+                        self.dropping_type = true;
+                        continue;
+                    }
+                }
+                _ => {}
+            }
             let delta = block_delta(&t.1);
             if self.dropped_depth > 0 {
                 match delta {
@@ -675,18 +701,7 @@ impl<'s> Lexer<'s> {
             }
             match delta {
                 1 if self.block_depth >= MAX_BLOCK_DEPTH => {
-                    if !self.depth_reported {
-                        self.depth_reported = true;
-                        let span = self.span(t.0, t.2);
-                        self.diagnostics.push(
-                            Diagnostic::error(codes::E0017, "blocks nested too deeply")
-                                .with_primary(span, "this block is not read")
-                                .with_note(format!(
-                                    "at most {MAX_BLOCK_DEPTH} blocks and parentheses may be open at once"
-                                ))
-                                .with_help("move the inner part into a procedure"),
-                        );
-                    }
+                    self.report_depth(t.0, t.2, "this block is not read");
                     self.dropped_depth = 1;
                     continue;
                 }
@@ -696,6 +711,23 @@ impl<'s> Lexer<'s> {
             }
             return Some(t);
         }
+    }
+
+    /// Report E0017 once per file.
+    fn report_depth(&mut self, start: usize, end: usize, label: &str) {
+        if self.depth_reported {
+            return;
+        }
+        self.depth_reported = true;
+        let span = self.span(start, end);
+        self.diagnostics.push(
+            Diagnostic::error(codes::E0017, "blocks or types nested too deeply")
+                .with_primary(span, label)
+                .with_note(format!(
+                    "at most {MAX_BLOCK_DEPTH} blocks, and {MAX_BLOCK_DEPTH} nested ARRAY/LIST types, may be open at once"
+                ))
+                .with_help("move the inner part into a procedure, or name inner types with TYPE"),
+        );
     }
 
     /// The next token of the source, lexical errors reported and invalid runs merged.
@@ -762,7 +794,9 @@ impl<'s> Lexer<'s> {
     }
 }
 
-/// +1 for a token that opens a block or a bracket, -1 for one that closes it.
+/// +1 for a token that opens a block, -1 for one that closes it. Brackets are not
+/// counted here: expressions have their own depth limit in the parser (E0016), which
+/// keeps the statement around a too-deep expression.
 fn block_delta(t: &Token<'_>) -> i8 {
     match t {
         Token::If
@@ -772,9 +806,7 @@ fn block_delta(t: &Token<'_>) -> i8 {
         | Token::Case
         | Token::Record
         | Token::Procedure
-        | Token::Function
-        | Token::LParen
-        | Token::LBracket => 1,
+        | Token::Function => 1,
         Token::EndIf
         | Token::EndWhile
         | Token::Until
@@ -782,9 +814,7 @@ fn block_delta(t: &Token<'_>) -> i8 {
         | Token::EndCase
         | Token::EndRecord
         | Token::EndProcedure
-        | Token::EndFunction
-        | Token::RParen
-        | Token::RBracket => -1,
+        | Token::EndFunction => -1,
         _ => 0,
     }
 }

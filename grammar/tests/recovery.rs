@@ -229,4 +229,13 @@ fn blocks_nested_too_deeply_are_dropped_and_reported_once() {
     );
     let (_, diags, _) = parse(&open);
     assert!(codes_of(&diags).contains(&"E0017"));
+    // Type constructors chain without closers; the ones past the limit are dropped and
+    // the declaration keeps its element type.
+    let types = format!(
+        "PROGRAM p;\nVAR {}INT : x;\nBEGIN\nHALT;\nENDPROGRAM\n",
+        "ARRAY [1..2] OF LIST OF ".repeat(deep)
+    );
+    let (program, diags, _) = parse(&types);
+    assert_eq!(codes_of(&diags), vec!["E0017"]);
+    assert_eq!(program.body.len(), 1);
 }
