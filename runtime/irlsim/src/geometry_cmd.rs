@@ -39,10 +39,10 @@ fn report(map: &SourceMap, diags: &[Diagnostic], json: bool) {
         return;
     }
     if json {
-        eprint!("{}", render::json_lines(map, diags));
+        crate::out::stderr(&render::json_lines(map, diags));
     } else {
         let color = std::io::stderr().is_terminal();
-        eprint!("{}", render::human(map, diags, color));
+        crate::out::stderr(&render::human(map, diags, color));
     }
 }
 
@@ -120,10 +120,10 @@ pub fn run_mass(args: MassArgs) -> ExitCode {
         } else {
             serde_json::Value::Array(results.iter().map(|(n, m)| json_value(n, m)).collect())
         };
-        println!("{out}");
+        crate::out::stdout(&format!("{out}\n"));
     } else {
         for (n, m) in &results {
-            print!("{}", human(n, m));
+            crate::out::stdout(&human(n, m));
         }
     }
     ExitCode::SUCCESS
@@ -151,11 +151,11 @@ pub fn run_mesh(args: MeshArgs) -> ExitCode {
         report(&map, &[d], false);
         return ExitCode::from(1);
     }
-    println!(
-        "wrote {}: {} triangles, volume {:.9e} m^3",
+    crate::out::stdout(&format!(
+        "wrote {}: {} triangles, volume {:.9e} m^3\n",
         args.output.display(),
         mesh.triangles().len(),
         mesh.signed_volume()
-    );
+    ));
     ExitCode::SUCCESS
 }

@@ -3,6 +3,7 @@
 //! meshes). Each subcommand lives in its own module with its own clap arguments.
 
 mod geometry_cmd;
+mod out;
 mod robot_cmd;
 
 use clap::{Parser, Subcommand};

@@ -100,17 +100,17 @@ pub fn run(args: RobotArgs) -> ExitCode {
     match execute(&args, &mut r) {
         Some(v) => {
             if args.json {
-                println!("{v}");
+                crate::out::stdout(&format!("{v}\n"));
             } else {
-                print!("{}", text_output(&v));
+                crate::out::stdout(&text_output(&v));
             }
             ExitCode::SUCCESS
         }
         None => {
             if args.json {
-                eprint!("{}", render::json_lines(&r.map, &r.diags));
+                crate::out::stderr(&render::json_lines(&r.map, &r.diags));
             } else {
-                eprint!("{}", render::human(&r.map, &r.diags, false));
+                crate::out::stderr(&render::human(&r.map, &r.diags, false));
             }
             ExitCode::from(1)
         }
