@@ -475,6 +475,8 @@ pub struct Lexer<'s> {
     block_depth: u32,
     /// Blocks open inside a dropped too-deep block; tokens are dropped while non-zero.
     dropped_depth: u32,
+    /// The previous token was `WAIT` (so a `FOR` is `WAIT FOR`, which opens no block).
+    after_wait: bool,
     /// `ARRAY`/`LIST` type constructors since the last `;` (`ARRAY … OF ARRAY … OF …`).
     type_chain: u32,
     /// Dropping one too-deep `ARRAY …`/`LIST` constructor, up to and including its `OF`.
@@ -523,6 +525,7 @@ impl<'s> Lexer<'s> {
             comment_to_end: false,
             block_depth: 0,
             dropped_depth: 0,
+            after_wait: false,
             type_chain: 0,
             dropping_type: false,
             depth_reported: false,
@@ -690,7 +693,12 @@ impl<'s> Lexer<'s> {
                 }
                 _ => {}
             }
-            let delta = block_delta(&t.1);
+            let delta = if self.after_wait && t.1 == Token::For {
+                0
+            } else {
+                block_delta(&t.1)
+            };
+            self.after_wait = t.1 == Token::Wait;
             if self.dropped_depth > 0 {
                 match delta {
                     1 => self.dropped_depth += 1,

@@ -238,4 +238,12 @@ fn blocks_nested_too_deeply_are_dropped_and_reported_once() {
     let (program, diags, _) = parse(&types);
     assert_eq!(codes_of(&diags), vec!["E0017"]);
     assert_eq!(program.body.len(), 1);
+    // `WAIT FOR` opens no block: many of them in a row are not nesting.
+    let waits = format!(
+        "PROGRAM p;\nVAR INPUT BOOL : go AT 1;\nBEGIN\n{}ENDPROGRAM\n",
+        "WAIT FOR go;\n".repeat(1000)
+    );
+    let (program, diags, _) = parse(&waits);
+    assert!(diags.is_empty(), "{:?}", codes_of(&diags));
+    assert_eq!(program.body.len(), 1000);
 }
