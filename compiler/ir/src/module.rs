@@ -87,7 +87,7 @@ pub struct Signal {
 }
 
 /// The IRL system variables (`R_…`). Back-ends map them to `$VEL` and the like.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 pub enum SystemVar {
     Speed,
     SpeedOri,

@@ -254,61 +254,30 @@ impl Builtin {
     }
 }
 
-/// A predefined system variable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
-pub enum SystemVar {
-    Speed,
-    SpeedOri,
-    SpeedPtp,
-    Acc,
-    AccPtp,
-    CPtp,
-    CCp,
-    Tool,
-    Base,
-    RobtargetAct,
-    JointAct,
+/// A predefined system variable: the IR's own type, so the front-end and the IR never
+/// keep two lists. The IRL typing rules of each variable are [`SystemVarRules`].
+pub use irl_ir::SystemVar;
+
+/// What the type checker needs to know of a system variable beyond its name.
+pub trait SystemVarRules: Sized {
+    /// The variable of a name, case-insensitively.
+    fn lookup(name: &str) -> Option<Self>;
+    /// Its IRL type.
+    fn ty(self) -> TypeId;
+    /// False for the robot's state, which a program reads but never writes.
+    fn is_writable(&self) -> bool;
+    /// True when a scalar assigned to it applies to every axis.
+    fn is_per_axis(&self) -> bool;
 }
 
-impl SystemVar {
-    pub const ALL: &'static [SystemVar] = &[
-        SystemVar::Speed,
-        SystemVar::SpeedOri,
-        SystemVar::SpeedPtp,
-        SystemVar::Acc,
-        SystemVar::AccPtp,
-        SystemVar::CPtp,
-        SystemVar::CCp,
-        SystemVar::Tool,
-        SystemVar::Base,
-        SystemVar::RobtargetAct,
-        SystemVar::JointAct,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            SystemVar::Speed => "R_SPEED",
-            SystemVar::SpeedOri => "R_SPEED_ORI",
-            SystemVar::SpeedPtp => "R_SPEED_PTP",
-            SystemVar::Acc => "R_ACC",
-            SystemVar::AccPtp => "R_ACC_PTP",
-            SystemVar::CPtp => "R_C_PTP",
-            SystemVar::CCp => "R_C_CP",
-            SystemVar::Tool => "R_TOOL",
-            SystemVar::Base => "R_BASE",
-            SystemVar::RobtargetAct => "R_ROBTARGET_ACT",
-            SystemVar::JointAct => "R_JOINT_ACT",
-        }
-    }
-
-    pub fn lookup(name: &str) -> Option<SystemVar> {
+impl SystemVarRules for SystemVar {
+    fn lookup(name: &str) -> Option<SystemVar> {
         SystemVar::ALL
-            .iter()
-            .copied()
+            .into_iter()
             .find(|v| v.name().eq_ignore_ascii_case(name))
     }
 
-    pub fn ty(self) -> TypeId {
+    fn ty(self) -> TypeId {
         match self {
             SystemVar::Speed
             | SystemVar::SpeedOri
@@ -322,13 +291,11 @@ impl SystemVar {
         }
     }
 
-    /// False for the robot's state, which a program reads but never writes.
-    pub fn is_writable(self) -> bool {
-        !matches!(self, SystemVar::RobtargetAct | SystemVar::JointAct)
+    fn is_writable(&self) -> bool {
+        !self.is_read_only()
     }
 
-    /// True when a scalar assigned to it applies to every axis.
-    pub fn is_per_axis(self) -> bool {
+    fn is_per_axis(&self) -> bool {
         matches!(self, SystemVar::SpeedPtp | SystemVar::AccPtp)
     }
 }
@@ -463,7 +430,7 @@ mod tests {
             assert_eq!(Builtin::lookup(&b.name().to_lowercase()), Some(*b));
         }
         for v in SystemVar::ALL {
-            assert_eq!(SystemVar::lookup(&v.name().to_lowercase()), Some(*v));
+            assert_eq!(SystemVar::lookup(&v.name().to_lowercase()), Some(v));
         }
         for p in MotionParam::ALL {
             assert_eq!(MotionParam::lookup(&p.name().to_lowercase()), Some(*p));

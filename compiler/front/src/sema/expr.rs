@@ -2,7 +2,7 @@
 //! against the type its context expects (where the implicit conversions are recorded).
 
 use super::Resolution;
-use super::builtins::SystemVar;
+use super::builtins::{SystemVar, SystemVarRules};
 use super::checker::{Checker, Found};
 use super::codes;
 use super::symbols::{Predefined, SymbolId, SymbolKind};

@@ -49,7 +49,7 @@ use irl_diagnostics::{Diagnostic, Span};
 use irl_syntax::ast::{self, ExprId};
 use std::collections::HashMap;
 
-pub use builtins::{Builtin, MotionParam, SystemVar};
+pub use builtins::{Builtin, MotionParam, SystemVar, SystemVarRules};
 pub use symbols::{Owner, RoutineId, RoutineInfo, Symbol, SymbolId, SymbolKind};
 pub use types::{Coercion, Field, TypeId, TypeKind, TypeTable};
 pub use value::Value;

@@ -2,6 +2,7 @@
 //! body that keeps the flow facts (see `flow`) up to date.
 
 use super::NameRef;
+use super::builtins::SystemVarRules;
 use super::checker::Checker;
 use super::codes;
 use super::expr::{Root, WriteKind};

@@ -208,7 +208,7 @@ impl PredefinedNames {
             names.insert(b.name(), Predefined::Builtin(*b));
         }
         for v in super::builtins::SystemVar::ALL {
-            names.insert(v.name(), Predefined::SystemVar(*v));
+            names.insert(v.name(), Predefined::SystemVar(v));
         }
         PredefinedNames { names }
     }
